@@ -1,0 +1,112 @@
+cmake_minimum_required(VERSION 3.25)
+project(LightGraph VERSION 0.1.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
+        LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(LG_BUILD_TESTS "Build the test suite" ON)
+set(LG_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address' (ASan+UBSan) or 'thread'")
+if(LG_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(LG_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OpenImageIO config lists /usr/include/opencv4 even when OpenCV is not installed;
+# drop include directories that do not exist so the imported target is usable.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+set(_oiio_existing "")
+foreach(_dir IN LISTS _oiio_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _oiio_existing "${_dir}")
+  endif()
+endforeach()
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+
+set(LG_WARNINGS -Wall -Wextra -Werror)
+
+# Every library source is compiled once; the shared library exports only lg_* and the static
+# archive lets internal unit tests reach the C++ core.
+add_library(lightgraph_objects OBJECT
+  lib/core/context.cpp
+  lib/core/math.cpp
+  lib/core/params.cpp
+  lib/core/registry.cpp
+  lib/volume/volume.cpp
+  lib/volume/procedural.cpp
+  lib/scene/camera.cpp
+  lib/scene/lights.cpp
+  lib/scene/shading.cpp
+  lib/render/integrator.cpp
+  lib/render/settings.cpp
+  lib/render/tile.cpp
+  lib/image/image_io.cpp
+  lib/api/api_core.cpp
+  lib/api/api_objects.cpp
+  lib/api/api_render.cpp
+)
+target_include_directories(lightgraph_objects
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
+target_compile_options(lightgraph_objects PRIVATE ${LG_WARNINGS})
+target_compile_definitions(lightgraph_objects PRIVATE LG_BUILDING_LIBRARY)
+set_target_properties(lightgraph_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(lightgraph_objects PUBLIC OpenVDB::openvdb TBB::tbb OpenImageIO::OpenImageIO PkgConfig::OCIO)
+
+add_library(lightgraph SHARED $<TARGET_OBJECTS:lightgraph_objects>)
+add_library(LightGraph::lightgraph ALIAS lightgraph)
+target_include_directories(lightgraph PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(lightgraph PRIVATE OpenVDB::openvdb TBB::tbb OpenImageIO::OpenImageIO PkgConfig::OCIO)
+set_target_properties(lightgraph PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LINK_DEPENDS ${PROJECT_SOURCE_DIR}/lib/lightgraph.map)
+target_link_options(lightgraph PRIVATE
+  "LINKER:--version-script=${PROJECT_SOURCE_DIR}/lib/lightgraph.map" "LINKER:--no-undefined")
+
+add_library(lightgraph_internal STATIC $<TARGET_OBJECTS:lightgraph_objects>)
+target_link_libraries(lightgraph_internal PUBLIC lightgraph_objects)
+
+add_subdirectory(examples)
+if(LG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install: library, header, CMake package, pkg-config
+install(TARGETS lightgraph EXPORT LightGraphTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/lightgraph.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT LightGraphTargets NAMESPACE LightGraph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/LightGraph)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/LightGraphConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/LightGraphConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/LightGraph)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/LightGraphConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/LightGraphConfig.cmake ${PROJECT_BINARY_DIR}/LightGraphConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/LightGraph)
+configure_file(cmake/lightgraph.pc.in ${PROJECT_BINARY_DIR}/lightgraph.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/lightgraph.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

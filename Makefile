@@ -1,0 +1,44 @@
+# Thin wrapper around CMake + Ninja. `make demo` and `make test` install what they need first.
+BUILD_DIR ?= build
+BUILD_TYPE ?= Release
+PREFIX ?= /usr/local
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build demo test install bench test-asan test-tsan clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+$(BUILD_DIR)/build.ninja:
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DCMAKE_INSTALL_PREFIX=$(PREFIX) $(CMAKE_FLAGS)
+
+configure: $(BUILD_DIR)/build.ninja
+
+build: configure
+	cmake --build $(BUILD_DIR)
+
+demo: deps build
+	$(BUILD_DIR)/examples/lightgraph demo -o demo.exr --preview demo.png
+
+test: deps build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure
+
+install: build
+	cmake --install $(BUILD_DIR)
+
+bench: deps build
+	bench/render_vs_vdb_render.sh $(BUILD_DIR)
+
+# The C test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on).
+test-asan: deps
+	$(MAKE) BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=address build
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -L c
+
+test-tsan: deps
+	$(MAKE) BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=thread build
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure -L c
+
+clean:
+	rm -rf build build-asan build-tsan

@@ -1,0 +1,13 @@
+find_package(CLI11 CONFIG REQUIRED)
+
+# The `lightgraph` command-line renderer: uses the public C API only.
+add_executable(lightgraph_cli lightgraph/main.cpp lightgraph/demo.cpp)
+set_target_properties(lightgraph_cli PROPERTIES OUTPUT_NAME lightgraph)
+target_link_libraries(lightgraph_cli PRIVATE lightgraph CLI11::CLI11)
+target_compile_options(lightgraph_cli PRIVATE ${LG_WARNINGS})
+install(TARGETS lightgraph_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# A minimal C host: the README's example, compiled so it cannot rot.
+add_executable(host_example host_example.c)
+target_link_libraries(host_example PRIVATE lightgraph)
+target_compile_options(host_example PRIVATE ${LG_WARNINGS} -pedantic)

@@ -1,0 +1,14 @@
+// The built-in demo scene: the procedural cloud under a warm sun and a blue sky.
+#pragma once
+
+#include <string>
+
+struct DemoOptions {
+    std::string exrPath = "demo.exr";
+    std::string previewPath = "demo.png";
+    int width = 960, height = 540, samples = 4, resolution = 128, threads = 0;
+    bool quiet = false;
+};
+
+// Renders the demo; returns a process exit code (0 ok, 1 runtime error).
+int runDemo(const DemoOptions& options);

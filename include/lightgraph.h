@@ -1,0 +1,363 @@
+/*
+ * lightgraph.h — the public C API of liblightgraph.
+ *
+ * liblightgraph renders heterogeneous participating media (smoke, clouds, fire, snow stored as
+ * OpenVDB grids): single scattering by ray marching, multiple scattering by the LightGraph
+ * method. This header is the whole public API: C99, opaque handles, fixed-width status codes.
+ *
+ * Rules that hold for every function below:
+ *  - Every call returns an lg_status; outputs go through pointer arguments.
+ *  - On failure, lg_last_error() returns a message for the calling thread naming what was wrong.
+ *  - Handles are reference counted: *_retain adds a reference, *_release drops one; releasing
+ *    NULL is a no-op. Objects keep what they were created from alive (a scene retains its
+ *    volume and lights), so callers may release their own references at any time.
+ *  - Volumes, lights, cameras and scenes are immutable once created: any number of host threads
+ *    may use them at once (lg_render_tile included). lg_params and lg_context are not
+ *    thread-safe to modify while another thread uses them.
+ *  - Parameters are set by name on an lg_params dictionary and validated by the call that
+ *    receives them against one registry (see "Parameter registry"); `lightgraph params` lists it.
+ *
+ * Units: lengths in world units; absorption and scattering are per world length per unit
+ * density; distant-light intensity is irradiance, point-light intensity is radiant intensity,
+ * environment maps are radiance. Angles are in degrees.
+ */
+#ifndef LIGHTGRAPH_H
+#define LIGHTGRAPH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#  if defined(LG_BUILDING_LIBRARY)
+#    define LG_API __declspec(dllexport)
+#  else
+#    define LG_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__)
+#  define LG_API __attribute__((visibility("default")))
+#else
+#  define LG_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ============================================================================================
+ * Version
+ * ========================================================================================== */
+
+#define LG_VERSION_MAJOR 0
+#define LG_VERSION_MINOR 1
+#define LG_VERSION_PATCH 0
+/* Encoded as MAJOR*10000 + MINOR*100 + PATCH. */
+#define LG_VERSION_NUMBER (LG_VERSION_MAJOR * 10000 + LG_VERSION_MINOR * 100 + LG_VERSION_PATCH)
+
+/* Returns the version the library was built as, encoded like LG_VERSION_NUMBER. Since 0.1. */
+LG_API uint32_t lg_version(void);
+
+/* Returns the version as a static string, e.g. "0.1.0". Never NULL. Since 0.1. */
+LG_API const char* lg_version_string(void);
+
+/* ============================================================================================
+ * Status codes and errors
+ * ========================================================================================== */
+
+typedef int32_t lg_status;
+
+#define LG_OK                      0
+#define LG_ERROR_INVALID_ARGUMENT  1  /* NULL pointer, bad parameter name/type/value, bad size */
+#define LG_ERROR_OUT_OF_MEMORY     2  /* an allocation failed */
+#define LG_ERROR_IO                3  /* a file could not be opened, read or written */
+#define LG_ERROR_FORMAT            4  /* a file is not of the expected format, or is corrupt */
+#define LG_ERROR_NOT_FOUND         5  /* a named grid or entry does not exist */
+#define LG_ERROR_UNSUPPORTED       6  /* valid input that this version cannot handle
+                                         (non-float grid, non-uniform voxels, ...) */
+#define LG_ERROR_CANCELLED         7  /* the progress callback asked to stop */
+#define LG_ERROR_INTERNAL          8  /* a bug: please report it with lg_last_error() */
+/* 9..99 reserved for future errors; 100..199 reserved for experimental features. */
+
+/* Returns a static, human-readable name for a status ("LG_ERROR_IO", ...). Never NULL. */
+LG_API const char* lg_status_string(lg_status status);
+
+/* Returns the message of the last failed call on the calling thread ("" if none). The pointer
+ * stays valid until the next lg_* call on this thread. Never NULL. Since 0.1. */
+LG_API const char* lg_last_error(void);
+
+/* ============================================================================================
+ * Context: threads, logging, progress and cancellation
+ * ========================================================================================== */
+
+typedef struct lg_context lg_context;
+
+#define LG_LOG_DEBUG   0
+#define LG_LOG_INFO    1
+#define LG_LOG_WARNING 2
+#define LG_LOG_ERROR   3
+
+/* Receives library log messages at or above the context's level. May be called from any thread;
+ * calls are serialised by the library. */
+typedef void (*lg_log_fn)(void* user, int32_t level, const char* message);
+
+/* Receives progress of a long call: `stage` names the stage ("render", ...), `fraction` is in
+ * [0, 1]. Return 0 to continue, non-zero to cancel: the call then returns LG_ERROR_CANCELLED and
+ * leaves every object valid. May be called from any thread; calls are serialised. */
+typedef int32_t (*lg_progress_fn)(void* user, const char* stage, double fraction);
+
+/* Creates a context. Default: all hardware threads, no log or progress callback.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT if out is NULL. Since 0.1. */
+LG_API lg_status lg_context_create(lg_context** out);
+LG_API lg_status lg_context_retain(lg_context* context);
+LG_API lg_status lg_context_release(lg_context* context);
+
+/* Sets the number of worker threads used by calls on this context (0 = all hardware threads).
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT if context is NULL or threads < 0. Since 0.1. */
+LG_API lg_status lg_context_set_threads(lg_context* context, int32_t threads);
+
+/* Sets (or clears, with fn = NULL) the log callback and its minimum level. Since 0.1. */
+LG_API lg_status lg_context_set_log_callback(lg_context* context, lg_log_fn fn, void* user,
+                                             int32_t min_level);
+
+/* Sets (or clears, with fn = NULL) the progress callback. Since 0.1. */
+LG_API lg_status lg_context_set_progress_callback(lg_context* context, lg_progress_fn fn,
+                                                  void* user);
+
+/* ============================================================================================
+ * Parameters: a dictionary of named, typed values
+ * ========================================================================================== */
+
+typedef struct lg_params lg_params;
+
+typedef int32_t lg_param_type;
+#define LG_PARAM_INT    0
+#define LG_PARAM_FLOAT  1
+#define LG_PARAM_FLOAT3 2
+#define LG_PARAM_STRING 3
+
+/* Creates an empty dictionary. Since 0.1. */
+LG_API lg_status lg_params_create(lg_params** out);
+/* Destroys a dictionary (not reference counted: the receiving call copies what it needs). */
+LG_API lg_status lg_params_destroy(lg_params* params);
+
+/* Set a value. The name must exist in the registry (else LG_ERROR_INVALID_ARGUMENT with a
+ * suggestion) and the type must match (an int may be given for a float parameter). Non-finite
+ * floats are refused at once. Ranges are checked by the call that receives the dictionary.
+ * Setting a name again replaces its value. Since 0.1. */
+LG_API lg_status lg_params_set_int(lg_params* params, const char* name, int64_t value);
+LG_API lg_status lg_params_set_float(lg_params* params, const char* name, double value);
+LG_API lg_status lg_params_set_float3(lg_params* params, const char* name, double x, double y,
+                                      double z);
+LG_API lg_status lg_params_set_string(lg_params* params, const char* name, const char* value);
+/* Removes a value (no-op if absent). */
+LG_API lg_status lg_params_unset(lg_params* params, const char* name);
+
+/* ============================================================================================
+ * Parameter registry: every parameter the library knows, with type, default, range and doc
+ * ========================================================================================== */
+
+/* Scopes name the object that consumes a parameter. */
+#define LG_SCOPE_VOLUME      "volume"      /* lg_volume_open */
+#define LG_SCOPE_PROCEDURAL  "procedural"  /* lg_volume_create_procedural */
+#define LG_SCOPE_SHADING     "shading"     /* lg_scene_create */
+#define LG_SCOPE_LIGHT       "light"       /* lg_light_create */
+#define LG_SCOPE_CAMERA      "camera"      /* lg_camera_create */
+#define LG_SCOPE_RENDER      "render"      /* lg_render_tile */
+#define LG_SCOPE_IMAGE       "image"       /* lg_image_write */
+
+/* Number of registry entries. Since 0.1. */
+LG_API lg_status lg_param_count(size_t* out_count);
+
+/* Describes entry `index` (< count). Any output pointer may be NULL. Strings are static.
+ * `scope` is one of the LG_SCOPE_* strings; a name is unique within its scope.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT if index is out of range. Since 0.1. */
+LG_API lg_status lg_param_describe(size_t index, const char** scope, const char** name,
+                                   lg_param_type* type, const char** doc);
+
+/* Valid range of entry `index` (inclusive; for float3, per component; for strings, 0..0). */
+LG_API lg_status lg_param_bounds(size_t index, double* min_value, double* max_value);
+
+/* Default of entry `index`: numbers in out3 (int and float use out3[0]); strings in out_string
+ * (static). Either pointer may be NULL. */
+LG_API lg_status lg_param_default(size_t index, double out3[3], const char** out_string);
+
+/* ============================================================================================
+ * Volumes
+ * ========================================================================================== */
+
+typedef struct lg_volume lg_volume;
+
+/* Opens an OpenVDB file. Parameters (scope "volume"):
+ *   density_grid  (string, default "density")      float grid of densities;
+ *   emission_grid (string, default "temperature")  float grid driving emission through the
+ *                 temperature ramp ("" for none). If the default name is absent the volume has
+ *                 no emission; a name given explicitly must exist.
+ * params may be NULL. The density grid must be a float grid with uniform voxels.
+ * @return LG_OK; LG_ERROR_IO (cannot open), LG_ERROR_FORMAT (not a VDB file or corrupt),
+ *   LG_ERROR_NOT_FOUND (grid missing), LG_ERROR_UNSUPPORTED (not float, non-uniform voxels),
+ *   LG_ERROR_INVALID_ARGUMENT (NULL pointer, bad parameter). Since 0.1. */
+LG_API lg_status lg_volume_open(lg_context* context, const char* path, const lg_params* params,
+                                lg_volume** out);
+
+/* Creates a volume from dense float arrays of nx*ny*nz values in x-fastest order:
+ * value(i, j, k) = data[i + nx * (j + ny * k)]. Voxel (i, j, k) has its centre at world
+ * origin + voxel_size * (i, j, k). `emission` may be NULL. Values are copied; zeros become
+ * inactive (background). NaN or infinite values are refused.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT for NULL data, non-positive or absurd dimensions,
+ *   a non-positive or non-finite voxel size, non-finite values. Since 0.1. */
+LG_API lg_status lg_volume_create_dense(lg_context* context, const float* density,
+                                        const float* emission, int32_t nx, int32_t ny,
+                                        int32_t nz, double voxel_size, const double origin[3],
+                                        lg_volume** out);
+
+/* Creates a built-in, deterministic procedural volume. kind "cloud": a cumulus-like cloud with
+ * fractal detail, centred at the origin, 2 world units across (+Y up). Parameters (scope
+ * "procedural"): resolution (voxels across, default 128), seed. params may be NULL. Since 0.1. */
+LG_API lg_status lg_volume_create_procedural(lg_context* context, const char* kind,
+                                             const lg_params* params, lg_volume** out);
+
+LG_API lg_status lg_volume_retain(lg_volume* volume);
+LG_API lg_status lg_volume_release(lg_volume* volume);
+
+/* World-space bounding box of the active density voxels (voxel centres). Since 0.1. */
+LG_API lg_status lg_volume_bounds(const lg_volume* volume, double min_out[3], double max_out[3]);
+/* Uniform voxel size of the density grid, in world units. Since 0.1. */
+LG_API lg_status lg_volume_voxel_size(const lg_volume* volume, double* out);
+/* Number of active density voxels. Since 0.1. */
+LG_API lg_status lg_volume_active_voxels(const lg_volume* volume, uint64_t* out);
+/* 1 if the volume has an emission grid with active voxels, else 0. Since 0.1. */
+LG_API lg_status lg_volume_has_emission(const lg_volume* volume, int32_t* out);
+
+/* --- Inspecting a VDB file without opening a volume ------------------------------------ */
+
+typedef struct lg_vdb_info lg_vdb_info;
+
+/* Reads the grid descriptors of an OpenVDB file (names, types, sizes; values for float grids).
+ * @return as lg_volume_open. Since 0.1. */
+LG_API lg_status lg_vdb_inspect(lg_context* context, const char* path, lg_vdb_info** out);
+LG_API lg_status lg_vdb_info_release(lg_vdb_info* info);
+LG_API lg_status lg_vdb_info_grid_count(const lg_vdb_info* info, size_t* out);
+/* Grid `index`: name and value type ("float", "vec3s", ...) are valid while info lives; any
+ * output may be NULL. voxel_size is the x voxel size; bounds are world-space active bounds
+ * (all zero for an empty grid); value range is computed for float grids only (else 0, 0). */
+LG_API lg_status lg_vdb_info_grid(const lg_vdb_info* info, size_t index, const char** name,
+                                  const char** value_type, uint64_t* active_voxels,
+                                  double* voxel_size, double bounds_min[3], double bounds_max[3],
+                                  double* value_min, double* value_max);
+
+/* ============================================================================================
+ * Lights
+ * ========================================================================================== */
+
+typedef struct lg_light lg_light;
+
+/* Creates a light. `type` is "distant", "point" or "environment". Parameters (scope "light";
+ * `lightgraph params` has the full list):
+ *   distant:     direction (float3, the direction light travels), color, intensity (irradiance)
+ *   point:       position, color, intensity (radiant intensity; irradiance falls as 1/d^2)
+ *   environment: map (path of an image OpenImageIO reads, lat-long; "" for constant), color,
+ *                intensity (radiance scale), rotation (float3, degrees), samples
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (unknown type, parameter not for this type, bad
+ *   value), LG_ERROR_IO / LG_ERROR_FORMAT (map unreadable). Since 0.1. */
+LG_API lg_status lg_light_create(lg_context* context, const char* type, const lg_params* params,
+                                 lg_light** out);
+LG_API lg_status lg_light_retain(lg_light* light);
+LG_API lg_status lg_light_release(lg_light* light);
+
+/* ============================================================================================
+ * Scenes: a volume, its shading and its lights
+ * ========================================================================================== */
+
+typedef struct lg_scene lg_scene;
+
+/* Creates a scene from a volume, `light_count` lights (may be 0) and shading parameters
+ * (scope "shading": density_scale, density_max, shadow_density_scale, absorption, scattering,
+ * volume_color, emission_scale, temperature ramp ...). params may be NULL.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL volume, NULL light in the list, bad parameter).
+ * Since 0.1. */
+LG_API lg_status lg_scene_create(lg_context* context, lg_volume* volume,
+                                 lg_light* const* lights, size_t light_count,
+                                 const lg_params* params, lg_scene** out);
+LG_API lg_status lg_scene_retain(lg_scene* scene);
+LG_API lg_status lg_scene_release(lg_scene* scene);
+
+/* ============================================================================================
+ * Cameras
+ * ========================================================================================== */
+
+typedef struct lg_camera lg_camera;
+
+/* Creates a perspective pinhole camera looking down its -Z axis, +Y up. Parameters (scope
+ * "camera"): position; either look_at (+ up) or rotation (Euler degrees, X then Y then Z);
+ * focal_length (mm, with sensor_width, default 36 mm) or fov (horizontal, degrees).
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (look_at together with rotation, look_at equal to
+ *   position, up parallel to the view direction, fov together with focal_length, ...). */
+LG_API lg_status lg_camera_create(lg_context* context, const lg_params* params, lg_camera** out);
+LG_API lg_status lg_camera_retain(lg_camera* camera);
+LG_API lg_status lg_camera_release(lg_camera* camera);
+
+/* ============================================================================================
+ * Rendering
+ * ========================================================================================== */
+
+/* An AOV (arbitrary output variable) of the renderer. */
+typedef int32_t lg_aov;
+#define LG_AOV_BEAUTY    0  /* RGBA: all light plus alpha = 1 - mean transmittance */
+#define LG_AOV_SINGLE    1  /* RGB: single scattering */
+#define LG_AOV_MULTIPLE  2  /* RGB: multiple scattering (zero without a multiple-scattering grid) */
+#define LG_AOV_EMISSION  3  /* RGB: emission */
+#define LG_AOV_COUNT     4
+
+/* Returns the number of float channels of an AOV (4 for beauty, 3 otherwise; 0 if unknown). */
+LG_API int32_t lg_aov_channels(lg_aov aov);
+/* Returns the layer name of an AOV ("beauty", "single", "multiple", "emission"; "" if unknown). */
+LG_API const char* lg_aov_name(lg_aov aov);
+
+/* A caller-owned float buffer for one AOV. Pixel (x, y) of the buffer's region starts at
+ * data[y * row_stride + x * pixel_stride] (strides in floats; pixel_stride >= channels).
+ * For lg_render_tile the region is the tile; for lg_image_write it is the whole image. */
+typedef struct lg_aov_buffer {
+    lg_aov aov;
+    int32_t reserved; /* must be 0 */
+    float* data;
+    int64_t pixel_stride;
+    int64_t row_stride;
+} lg_aov_buffer;
+
+/* Multiple-scattering grid; created by the multiple-scattering API (a later version). */
+typedef struct lg_msg lg_msg;
+
+/* Renders the pixels [x0, x0+tile_width) x [y0, y0+tile_height) of a width x height image
+ * (row 0 at the top) into the given AOV buffers; only the AOVs listed are computed. `msg` may
+ * be NULL (no multiple scattering). Parameters (scope "render"): samples, seed, primary_step,
+ * shadow_step (voxels), cutoff ... params may be NULL. The result is bit-identical for any
+ * tiling, tile order and thread count. Thread-safe: tiles may be rendered concurrently.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL scene/camera/buffer data, zero or absurd image
+ *   size, tile outside the image, duplicate AOV, stride too small, bad parameter);
+ *   LG_ERROR_CANCELLED. Since 0.1. */
+LG_API lg_status lg_render_tile(lg_context* context, const lg_scene* scene,
+                                const lg_camera* camera, const lg_msg* msg,
+                                const lg_params* params, int32_t width, int32_t height,
+                                int32_t x0, int32_t y0, int32_t tile_width, int32_t tile_height,
+                                const lg_aov_buffer* buffers, size_t buffer_count);
+
+/* ============================================================================================
+ * Images
+ * ========================================================================================== */
+
+/* Writes whole-image AOV buffers to `path`; the format follows the extension.
+ *  - .exr: every buffer as a named layer (beauty as R,G,B,A; others as <name>.R/G/B), float or
+ *    half (parameter "half"), ZIP compression (parameter "compression").
+ *  - .png/.jpg/.tif ...: the beauty buffer only, through an OpenColorIO display/view transform
+ *    (config from $OCIO if set, else the library's built-in config; parameters "display",
+ *    "view", "exposure"), composited over black.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (bad sizes or buffers, no beauty for a preview,
+ *   unknown display/view); LG_ERROR_IO (cannot write). Since 0.1. */
+LG_API lg_status lg_image_write(lg_context* context, const char* path, int32_t width,
+                                int32_t height, const lg_aov_buffer* buffers, size_t buffer_count,
+                                const lg_params* params);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* LIGHTGRAPH_H */

@@ -1,0 +1,17 @@
+#include "render/settings.h"
+
+#include "core/params.h"
+
+namespace lg {
+
+RenderSettings RenderSettings::fromParams(const ParamReader& params) {
+    RenderSettings s;
+    s.samples = int(params.getInt("samples"));
+    s.seed = uint32_t(params.getInt("seed"));
+    s.primaryStep = params.getFloat("primary_step");
+    s.shadowStep = params.getFloat("shadow_step");
+    s.cutoff = float(params.getFloat("cutoff"));
+    return s;
+}
+
+}  // namespace lg

@@ -1,0 +1,41 @@
+// Per-render settings and the AOVs a render call writes.
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+
+namespace lg {
+
+class ParamReader;
+
+struct RenderSettings {
+    int samples = 1;
+    uint32_t seed = 0;
+    double primaryStep = 1;  // in density voxels
+    double shadowStep = 3;   // in density voxels
+    float cutoff = 0.005f;   // transmittance at which Russian roulette starts; 0 = never
+
+    static RenderSettings fromParams(const ParamReader& params);
+};
+
+enum class Aov : int { Beauty = 0, Single = 1, Multiple = 2, Emission = 3, Count = 4 };
+
+constexpr int aovChannels(Aov aov) { return aov == Aov::Beauty ? 4 : 3; }
+
+// A caller-owned buffer for one AOV over a region; strides in floats.
+struct AovTarget {
+    float* data = nullptr;
+    int64_t pixelStride = 0;
+    int64_t rowStride = 0;
+    float* at(int x, int y) const { return data + y * rowStride + x * pixelStride; }
+};
+
+struct AovTargets {
+    AovTarget target[int(Aov::Count)];
+    const AovTarget& operator[](Aov aov) const { return target[int(aov)]; }
+    AovTarget& operator[](Aov aov) { return target[int(aov)]; }
+    bool wants(Aov aov) const { return target[int(aov)].data != nullptr; }
+};
+
+}  // namespace lg

@@ -1,0 +1,22 @@
+// A renderable scene: a volume, its shading and its lights. Immutable; shares its parts.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "scene/lights.h"
+#include "scene/shading.h"
+#include "volume/volume.h"
+
+namespace lg {
+
+struct Scene {
+    std::shared_ptr<const Volume> volume;
+    Shading shading;
+    // Lights that can contribute (black lights are dropped at construction).
+    std::vector<std::shared_ptr<const Light>> lights;
+    // Emission is modelled only when the volume has an emission grid and shading emits.
+    bool emits() const { return shading.emits && volume->hasEmission(); }
+};
+
+}  // namespace lg

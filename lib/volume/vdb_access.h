@@ -1,0 +1,60 @@
+// OpenVDB-level access to a Volume for the code that marches rays: the grids, the dilated
+// traversal masks, a per-thread span iterator (hierarchical DDA over leaf bricks) and a
+// per-thread trilinear sampler. Include only where rays are marched: it pulls in OpenVDB.
+#pragma once
+
+#include <memory>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/RayIntersector.h>
+
+#include "core/math.h"
+#include "volume/volume.h"
+
+namespace lg {
+
+// Spans are produced at leaf-brick level (8^3 voxels).
+using SpanIntersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, 0>;
+
+struct VolumeGrids {
+    openvdb::FloatGrid::Ptr density;       // never null
+    openvdb::FloatGrid::Ptr emission;      // null when the volume has no emission
+    bool emissionSharesIndexSpace = false;  // same transform as density: reuse index positions
+    // Where density can be non-zero under trilinear filtering (its topology dilated by one
+    // voxel in all 26 directions), and the same joined with the emission grid's. Null if empty.
+    openvdb::BoolGrid::Ptr densityMask, renderMask;
+    std::unique_ptr<SpanIntersector> densitySpans, renderSpans;  // shallow-copied per thread
+};
+
+// Walks one ray through the spans of a mask. World distance t maps to the index position
+// indexOrigin + indexPerWorld * t of the density grid. One instance per thread.
+class SpanWalker {
+public:
+    explicit SpanWalker(const SpanIntersector* master);
+
+    // Starts a ray (unit world direction) over world distances [tmin, tmax]. Returns false
+    // when the ray misses the mask's bounding box or the mask is empty.
+    bool start(const openvdb::Vec3d& indexOrigin, const openvdb::Vec3d& indexPerWorld,
+               double worldPerIndex, double tmin, double tmax);
+    // The next span [t0, t1] of world distance in which values may be non-zero.
+    bool next(double& t0, double& t1);
+
+private:
+    std::unique_ptr<SpanIntersector> intersector_;
+    double worldPerIndex_ = 1;
+};
+
+// Trilinear lookups in one float grid by index position. One instance per thread.
+class GridSampler {
+public:
+    explicit GridSampler(const openvdb::FloatGrid& grid) : accessor_(grid.getConstAccessor()) {}
+    float sample(const openvdb::Vec3d& indexPosition) const {
+        return openvdb::tools::BoxSampler::sample(accessor_, indexPosition);
+    }
+
+private:
+    openvdb::FloatGrid::ConstAccessor accessor_;
+};
+
+}  // namespace lg

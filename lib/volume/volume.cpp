@@ -1,0 +1,291 @@
+// Volume construction: OpenVDB file loading with validation, dense import, traversal masks,
+// and file inspection. Every failure becomes an lg::Error naming the file and grid at fault.
+#include "volume/volume.h"
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include <openvdb/tools/Dense.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/Prune.h>
+
+#include "core/error.h"
+#include "volume/vdb_access.h"
+
+namespace lg {
+
+namespace {
+
+void initializeOpenVdb() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+std::string describeCoord(const openvdb::Coord& c) {
+    std::ostringstream out;
+    out << "(" << c.x() << ", " << c.y() << ", " << c.z() << ")";
+    return out.str();
+}
+
+// Refuses grids a ray marcher cannot handle: frustum maps, non-uniform voxels, NaN/Inf values.
+void validateGrid(const openvdb::FloatGrid& grid, const std::string& what) {
+    const openvdb::math::Transform& xform = grid.transform();
+    if (!xform.isLinear())
+        fail(Status::Unsupported, what + " has a non-linear (frustum) transform");
+    if (!grid.hasUniformVoxels()) {
+        const openvdb::Vec3d v = grid.voxelSize();
+        std::ostringstream out;
+        out << what << " has non-uniform voxels (" << v.x() << " x " << v.y() << " x " << v.z()
+            << "); only uniform voxels are supported";
+        fail(Status::Unsupported, out.str());
+    }
+    const double h = grid.voxelSize().x();
+    if (!(h > 0) || !std::isfinite(h))
+        fail(Status::Unsupported, what + " has a degenerate voxel size");
+    for (auto it = grid.cbeginValueAll(); it; ++it) {
+        if (!std::isfinite(*it))
+            fail(Status::Format, what + " contains a non-finite value (" + std::to_string(*it) +
+                                     ") at voxel " + describeCoord(it.getCoord()));
+    }
+    if (!std::isfinite(grid.background()))
+        fail(Status::Format, what + " has a non-finite background value");
+}
+
+// Where trilinear lookups can return non-zero: the topology dilated by one voxel in all 26
+// directions (a lookup at u reads the voxels floor(u) + {0,1}^3).
+openvdb::BoolGrid::Ptr filterMask(const openvdb::FloatGrid& grid) {
+    auto mask = openvdb::BoolGrid::create(false);
+    mask->setTransform(grid.transform().copy());
+    mask->tree().topologyUnion(grid.tree());
+    openvdb::tools::dilateActiveValues(mask->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                       openvdb::tools::IGNORE_TILES);
+    return mask;
+}
+
+std::unique_ptr<SpanIntersector> makeSpans(const openvdb::BoolGrid::Ptr& mask) {
+    if (!mask || mask->empty()) return nullptr;
+    return std::make_unique<SpanIntersector>(*mask, /*dilationCount=*/0);
+}
+
+// Completes VolumeGrids from its density and emission grids.
+std::unique_ptr<VolumeGrids> finishGrids(openvdb::FloatGrid::Ptr density,
+                                         openvdb::FloatGrid::Ptr emission) {
+    auto grids = std::make_unique<VolumeGrids>();
+    grids->density = std::move(density);
+    if (emission && emission->activeVoxelCount() > 0) grids->emission = std::move(emission);
+    if (grids->density->activeVoxelCount() > 0) grids->densityMask = filterMask(*grids->density);
+    if (grids->emission) {
+        grids->emissionSharesIndexSpace =
+            grids->emission->transform() == grids->density->transform();
+        auto joined = filterMask(*grids->emission);
+        if (!grids->emissionSharesIndexSpace) {
+            // Walk in the density's index space: resample the emission mask's topology there.
+            auto resampled = openvdb::BoolGrid::create(false);
+            resampled->setTransform(grids->density->transform().copy());
+            const auto& from = grids->emission->transform();
+            const auto& to = grids->density->transform();
+            for (auto it = joined->cbeginValueOn(); it; ++it) {
+                const openvdb::Vec3d p = to.worldToIndex(from.indexToWorld(it.getCoord()));
+                const openvdb::Coord c = openvdb::Coord::floor(p);
+                for (int dz = 0; dz <= 1; ++dz)
+                    for (int dy = 0; dy <= 1; ++dy)
+                        for (int dx = 0; dx <= 1; ++dx)
+                            resampled->tree().setValueOn(c.offsetBy(dx, dy, dz), true);
+            }
+            joined = resampled;
+        }
+        if (grids->densityMask) joined->tree().topologyUnion(grids->densityMask->tree());
+        grids->renderMask = joined;
+    } else {
+        grids->renderMask = grids->densityMask;
+    }
+    grids->densitySpans = makeSpans(grids->densityMask);
+    grids->renderSpans = grids->renderMask == grids->densityMask ? nullptr : makeSpans(grids->renderMask);
+    return grids;
+}
+
+openvdb::FloatGrid::Ptr asFloatGrid(const openvdb::GridBase::Ptr& base, const std::string& what) {
+    auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+    if (!grid)
+        fail(Status::Unsupported, what + " is a " + base->valueType() +
+                                      " grid; a float grid is required");
+    return grid;
+}
+
+}  // namespace
+
+Volume::Volume(std::unique_ptr<VolumeGrids> grids, std::string description)
+    : grids_(std::move(grids)), description_(std::move(description)) {
+    const openvdb::FloatGrid& density = *grids_->density;
+    voxelSize_ = density.voxelSize().x();
+    activeVoxels_ = density.activeVoxelCount();
+    hasEmission_ = grids_->emission != nullptr;
+    boundsMin_ = {1, 1, 1};
+    boundsMax_ = {-1, -1, -1};
+    if (activeVoxels_ > 0) {
+        const openvdb::CoordBBox box = density.evalActiveVoxelBoundingBox();
+        openvdb::Vec3d lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+        for (int corner = 0; corner < 8; ++corner) {
+            const openvdb::Vec3d c((corner & 1) ? box.max().x() : box.min().x(),
+                                   (corner & 2) ? box.max().y() : box.min().y(),
+                                   (corner & 4) ? box.max().z() : box.min().z());
+            const openvdb::Vec3d w = density.indexToWorld(c);
+            lo = openvdb::math::minComponent(lo, w);
+            hi = openvdb::math::maxComponent(hi, w);
+        }
+        boundsMin_ = {lo.x(), lo.y(), lo.z()};
+        boundsMax_ = {hi.x(), hi.y(), hi.z()};
+    }
+}
+
+Volume::~Volume() = default;
+
+SpanWalker::SpanWalker(const SpanIntersector* master)
+    : intersector_(master ? std::make_unique<SpanIntersector>(*master) : nullptr) {}
+
+bool SpanWalker::start(const openvdb::Vec3d& indexOrigin, const openvdb::Vec3d& indexPerWorld,
+                       double worldPerIndex, double tmin, double tmax) {
+    if (!intersector_) return false;
+    worldPerIndex_ = worldPerIndex;
+    // Unit index-space direction; index time = world time / worldPerIndex.
+    const openvdb::math::Ray<double> ray(indexOrigin, indexPerWorld * worldPerIndex,
+                                         tmin / worldPerIndex, tmax / worldPerIndex);
+    return intersector_->setIndexRay(ray);
+}
+
+bool SpanWalker::next(double& t0, double& t1) {
+    double i0, i1;
+    if (!intersector_->march(i0, i1)) return false;
+    t0 = i0 * worldPerIndex_;
+    t1 = i1 * worldPerIndex_;
+    return true;
+}
+
+std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOpenOptions& options) {
+    initializeOpenVdb();
+    {
+        std::ifstream probe(path, std::ios::binary);
+        if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
+    }
+    openvdb::GridPtrVecPtr all;
+    try {
+        openvdb::io::File file(path);
+        file.open(/*delayLoad=*/false);
+        all = file.getGrids();
+        file.close();
+    } catch (const openvdb::Exception& e) {
+        fail(Status::Format, "'" + path + "' is not a readable OpenVDB file: " + e.what());
+    } catch (const std::exception& e) {
+        fail(Status::Format, "'" + path + "' could not be read as an OpenVDB file: " + e.what());
+    }
+    openvdb::GridBase::Ptr densityBase, emissionBase;
+    std::string available;
+    for (const auto& grid : *all) {
+        available += (available.empty() ? "" : ", ") + grid->getName();
+        if (grid->getName() == options.densityGrid && !densityBase) densityBase = grid;
+        if (!options.emissionGrid.empty() && grid->getName() == options.emissionGrid && !emissionBase)
+            emissionBase = grid;
+    }
+    const std::string where = " in '" + path + "'";
+    if (!densityBase)
+        fail(Status::NotFound, "no grid named '" + options.densityGrid + "'" + where +
+                                   " (grids: " + (available.empty() ? "none" : available) + ")");
+    if (!emissionBase && options.emissionRequired)
+        fail(Status::NotFound, "no emission grid named '" + options.emissionGrid + "'" + where +
+                                   " (grids: " + available + ")");
+    auto density = asFloatGrid(densityBase, "grid '" + options.densityGrid + "'" + where);
+    validateGrid(*density, "grid '" + options.densityGrid + "'" + where);
+    openvdb::FloatGrid::Ptr emission;
+    if (emissionBase) {
+        emission = asFloatGrid(emissionBase, "grid '" + options.emissionGrid + "'" + where);
+        validateGrid(*emission, "grid '" + options.emissionGrid + "'" + where);
+    }
+    return std::make_shared<Volume>(finishGrids(density, emission), path);
+}
+
+namespace {
+
+openvdb::FloatGrid::Ptr gridFromDense(const float* values, int nx, int ny, int nz,
+                                      const openvdb::math::Transform::Ptr& xform,
+                                      const char* what) {
+    const size_t count = size_t(nx) * size_t(ny) * size_t(nz);
+    for (size_t n = 0; n < count; ++n)
+        if (!std::isfinite(values[n])) {
+            const size_t i = n % size_t(nx), j = (n / size_t(nx)) % size_t(ny), k = n / (size_t(nx) * size_t(ny));
+            fail(Status::InvalidArgument, std::string(what) + " value at (" + std::to_string(i) +
+                                              ", " + std::to_string(j) + ", " + std::to_string(k) +
+                                              ") is not finite");
+        }
+    // OpenVDB's Dense with LayoutXYZ is z-fastest; ours is x-fastest, i.e. LayoutZYX.
+    const openvdb::CoordBBox box(openvdb::Coord(0), openvdb::Coord(nx - 1, ny - 1, nz - 1));
+    openvdb::tools::Dense<const float, openvdb::tools::LayoutZYX> dense(box, values);
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    openvdb::tools::copyFromDense(dense, *grid, /*tolerance=*/0.0f);
+    openvdb::tools::pruneInactive(grid->tree());
+    grid->setTransform(xform);
+    grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    return grid;
+}
+
+}  // namespace
+
+std::shared_ptr<const Volume> createDenseVolume(const float* density, const float* emission,
+                                                int nx, int ny, int nz, double voxelSize,
+                                                Vec3 origin, std::string description) {
+    initializeOpenVdb();
+    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
+    auto densityGrid = gridFromDense(density, nx, ny, nz, xform, "density");
+    densityGrid->setName("density");
+    openvdb::FloatGrid::Ptr emissionGrid;
+    if (emission) {
+        emissionGrid = gridFromDense(emission, nx, ny, nz, xform, "emission");
+        emissionGrid->setName("emission");
+    }
+    return std::make_shared<Volume>(finishGrids(densityGrid, emissionGrid), std::move(description));
+}
+
+std::vector<VdbGridInfo> inspectVdb(const std::string& path) {
+    initializeOpenVdb();
+    {
+        std::ifstream probe(path, std::ios::binary);
+        if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
+    }
+    std::vector<VdbGridInfo> infos;
+    try {
+        openvdb::io::File file(path);
+        file.open(false);
+        for (auto name = file.beginName(); name != file.endName(); ++name) {
+            openvdb::GridBase::Ptr grid = file.readGrid(name.gridName());
+            VdbGridInfo info;
+            info.name = grid->getName();
+            info.valueType = grid->valueType();
+            info.activeVoxels = grid->activeVoxelCount();
+            info.voxelSize = grid->voxelSize().x();
+            if (info.activeVoxels > 0) {
+                const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+                const openvdb::Vec3d lo = grid->indexToWorld(box.min()), hi = grid->indexToWorld(box.max());
+                info.boundsMin = {std::min(lo.x(), hi.x()), std::min(lo.y(), hi.y()), std::min(lo.z(), hi.z())};
+                info.boundsMax = {std::max(lo.x(), hi.x()), std::max(lo.y(), hi.y()), std::max(lo.z(), hi.z())};
+            }
+            if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
+                bool first = true;
+                for (auto it = f->cbeginValueOn(); it; ++it) {
+                    const double v = *it;
+                    if (first || v < info.valueMin) info.valueMin = v;
+                    if (first || v > info.valueMax) info.valueMax = v;
+                    first = false;
+                }
+            }
+            infos.push_back(std::move(info));
+        }
+        file.close();
+    } catch (const openvdb::Exception& e) {
+        fail(Status::Format, "'" + path + "' is not a readable OpenVDB file: " + e.what());
+    }
+    return infos;
+}
+
+}  // namespace lg

@@ -1,0 +1,72 @@
+// A density volume (and optional emission grid) ready for rendering: loaded from an OpenVDB
+// file or built from dense arrays. Immutable after construction, so shared by any number of
+// threads. The OpenVDB grids live in VolumeGrids (volume/vdb_access.h), kept out of this header
+// so that only the few translation units that march rays compile OpenVDB.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+
+namespace lg {
+
+struct VolumeGrids;
+
+class Volume {
+public:
+    Volume(std::unique_ptr<VolumeGrids> grids, std::string description);
+    ~Volume();
+    Volume(const Volume&) = delete;
+    Volume& operator=(const Volume&) = delete;
+
+    const VolumeGrids& grids() const { return *grids_; }
+    const std::string& description() const { return description_; }
+
+    double voxelSize() const { return voxelSize_; }
+    // World-space box of the active density voxel centres (min > max when empty).
+    Vec3 boundsMin() const { return boundsMin_; }
+    Vec3 boundsMax() const { return boundsMax_; }
+    uint64_t activeVoxels() const { return activeVoxels_; }
+    bool empty() const { return activeVoxels_ == 0; }
+    bool hasEmission() const { return hasEmission_; }
+
+private:
+    std::unique_ptr<VolumeGrids> grids_;
+    std::string description_;
+    double voxelSize_ = 1;
+    Vec3 boundsMin_, boundsMax_;
+    uint64_t activeVoxels_ = 0;
+    bool hasEmission_ = false;
+};
+
+struct VolumeOpenOptions {
+    std::string densityGrid = "density";
+    std::string emissionGrid = "temperature";  // "" for none
+    bool emissionRequired = false;             // fail if emissionGrid is missing
+};
+
+// Loads a volume from an OpenVDB file. Throws lg::Error (Io, Format, NotFound, Unsupported).
+std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOpenOptions& options);
+
+// Builds a volume from x-fastest dense arrays; voxel (i,j,k) is centred at origin + h*(i,j,k).
+// `emission` may be null. Throws InvalidArgument on non-finite values.
+std::shared_ptr<const Volume> createDenseVolume(const float* density, const float* emission,
+                                                int nx, int ny, int nz, double voxelSize,
+                                                Vec3 origin, std::string description);
+
+// One grid of a VDB file, as `lightgraph info` and lg_vdb_inspect report it.
+struct VdbGridInfo {
+    std::string name;
+    std::string valueType;
+    uint64_t activeVoxels = 0;
+    double voxelSize = 0;
+    Vec3 boundsMin, boundsMax;
+    double valueMin = 0, valueMax = 0;  // float grids only
+};
+
+std::vector<VdbGridInfo> inspectVdb(const std::string& path);
+
+}  // namespace lg
