@@ -47,8 +47,7 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 
 set(LG_WARNINGS -Wall -Wextra -Werror)
 
-# Every library source is compiled once; the shared library exports only lg_* and the static
-# archive lets internal unit tests reach the C++ core.
+# The library's sources; the shared library exports only lg_* (hidden visibility + version script).
 add_library(lightgraph_objects OBJECT
   lib/core/context.cpp
   lib/core/math.cpp
@@ -84,9 +83,6 @@ set_target_properties(lightgraph PROPERTIES
   LINK_DEPENDS ${PROJECT_SOURCE_DIR}/lib/lightgraph.map)
 target_link_options(lightgraph PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/lib/lightgraph.map" "LINKER:--no-undefined")
-
-add_library(lightgraph_internal STATIC $<TARGET_OBJECTS:lightgraph_objects>)
-target_link_libraries(lightgraph_internal PUBLIC lightgraph_objects)
 
 add_subdirectory(examples)
 if(LG_BUILD_TESTS)

@@ -54,13 +54,14 @@ void validateGrid(const openvdb::FloatGrid& grid, const std::string& what) {
 }
 
 // Where trilinear lookups can return non-zero: the topology dilated by one voxel in all 26
-// directions (a lookup at u reads the voxels floor(u) + {0,1}^3).
+// directions (a lookup at u reads the voxels floor(u) + {0,1}^3). Active tiles (dense input
+// compresses constant blocks into them) are kept and dilated around too.
 openvdb::BoolGrid::Ptr filterMask(const openvdb::FloatGrid& grid) {
     auto mask = openvdb::BoolGrid::create(false);
     mask->setTransform(grid.transform().copy());
     mask->tree().topologyUnion(grid.tree());
     openvdb::tools::dilateActiveValues(mask->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                       openvdb::tools::IGNORE_TILES);
+                                       openvdb::tools::PRESERVE_TILES);
     return mask;
 }
 

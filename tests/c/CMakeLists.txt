@@ -1,0 +1,17 @@
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+set(LG_TEST_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared test volumes")
+set(LG_TEST_TMP "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY ${LG_TEST_TMP})
+
+# One cmocka executable per area of the public C API; each is a ctest test labelled "c".
+function(lg_c_test name)
+  add_executable(${name} ${name}.c)
+  target_link_libraries(${name} PRIVATE lightgraph PkgConfig::CMOCKA m)
+  target_compile_options(${name} PRIVATE ${LG_WARNINGS})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "c" TIMEOUT 600
+    ENVIRONMENT "LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP};LG_FIXTURES=${LG_FIXTURE_DIR}")
+endfunction()
+
+lg_c_test(test_physics)

@@ -1,0 +1,276 @@
+/* Renders simple homogeneous media and compares with closed forms: transmittance, single
+ * scattering under distant, point and environment lights. */
+#include "test_util.h"
+
+#define PI 3.14159265358979323846
+
+static lg_context* ctx;
+
+static int setup(void** state) {
+    (void)state;
+    return lg_context_create(&ctx) == LG_OK ? 0 : -1;
+}
+
+static int teardown(void** state) {
+    (void)state;
+    lg_context_release(ctx);
+    return 0;
+}
+
+/* A slab 1 world unit thick (z in [0, 1] after trilinear filtering: 16 voxels of h = 1/16 have
+ * centres 0.5h .. 15.5h), `half_width` units wide either side of x = y = 0, density 1. The
+ * density integral along z is exactly 1 whatever the filtering at its faces. */
+static lg_volume* make_slab(double half_width_x, double half_width_y) {
+    const double h = 1.0 / 16;
+    const int nx = (int)(2 * half_width_x / h), ny = (int)(2 * half_width_y / h);
+    double origin[3];
+    origin[0] = -(nx - 1) * h / 2;
+    origin[1] = -(ny - 1) * h / 2;
+    origin[2] = 0.5 * h;
+    return test_box(ctx, nx, ny, 16, h, origin, 1.0f);
+}
+
+static lg_scene* make_scene(lg_volume* volume, lg_light* light, double absorption, double scattering,
+                            double shadow_scale) {
+    lg_params* p = test_params();
+    lg_scene* scene = NULL;
+    LG_CHECK(lg_params_set_float3(p, "absorption", absorption, absorption, absorption));
+    LG_CHECK(lg_params_set_float3(p, "scattering", scattering, scattering, scattering));
+    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", shadow_scale));
+    LG_CHECK(lg_scene_create(ctx, volume, light ? &light : NULL, light ? 1 : 0, p, &scene));
+    lg_params_destroy(p);
+    return scene;
+}
+
+/* A camera above the slab looking straight down -Z with a narrow field of view. */
+static lg_camera* make_top_camera(void) {
+    lg_params* p = test_params();
+    lg_camera* camera = NULL;
+    LG_CHECK(lg_params_set_float3(p, "position", 0, 0, 5));
+    LG_CHECK(lg_params_set_float(p, "fov", 2));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    lg_params_destroy(p);
+    return camera;
+}
+
+static lg_params* fine_render_params(int samples) {
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_int(p, "samples", samples));
+    LG_CHECK(lg_params_set_float(p, "primary_step", 0.25));
+    LG_CHECK(lg_params_set_float(p, "shadow_step", 0.25));
+    return p;
+}
+
+static lg_light* make_distant(double dx, double dy, double dz, double intensity) {
+    lg_params* p = test_params();
+    lg_light* light = NULL;
+    LG_CHECK(lg_params_set_float3(p, "direction", dx, dy, dz));
+    LG_CHECK(lg_params_set_float(p, "intensity", intensity));
+    LG_CHECK(lg_light_create(ctx, "distant", p, &light));
+    lg_params_destroy(p);
+    return light;
+}
+
+/* Mean single-scattering red channel and alpha over the image centre. */
+static void render_centre(lg_scene* scene, lg_camera* camera, lg_params* params, double* single, double* alpha) {
+    test_image img = test_image_alloc(16, 16);
+    test_render(ctx, scene, camera, params, &img);
+    if (single) *single = test_centre_mean(img.single, 3, 0, 16, 16, 8);
+    if (alpha) *alpha = test_centre_mean(img.beauty, 4, 3, 16, 16, 8);
+    test_image_free(&img);
+}
+
+static void transmittance_of_homogeneous_slab(void** state) {
+    (void)state;
+    lg_volume* slab = make_slab(1, 1);
+    lg_scene* scene = make_scene(slab, NULL, 0.7, 0.3, 1); /* sigma_t = 1 per unit */
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(4);
+    double alpha;
+    render_centre(scene, camera, params, NULL, &alpha);
+    assert_true(fabs(alpha - (1 - exp(-1.0))) < 1e-4);
+
+    /* Twice the density: alpha = 1 - exp(-2). */
+    lg_scene_release(scene);
+    {
+        lg_params* p = test_params();
+        LG_CHECK(lg_params_set_float3(p, "absorption", 0.7, 0.7, 0.7));
+        LG_CHECK(lg_params_set_float3(p, "scattering", 0.3, 0.3, 0.3));
+        LG_CHECK(lg_params_set_float(p, "density_scale", 2));
+        LG_CHECK(lg_scene_create(ctx, slab, NULL, 0, p, &scene));
+        lg_params_destroy(p);
+    }
+    render_centre(scene, camera, params, NULL, &alpha);
+    assert_true(fabs(alpha - (1 - exp(-2.0))) < 1e-4);
+
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_scene_release(scene);
+    lg_volume_release(slab);
+}
+
+/* Light travelling along the view axis with cosine mu to the slab normal: single scattering
+ * of a laterally infinite layered slab is albedo * E / (4 pi) * (1 - e^{-tau (1 + 1/mu)}) / (1 + 1/mu). */
+static double slab_single_scattering(double albedo, double irradiance, double tau, double mu) {
+    const double k = 1 + 1 / mu;
+    return albedo * irradiance / (4 * PI) * (1 - exp(-tau * k)) / k;
+}
+
+static void single_scattering_of_slab_under_distant_light(void** state) {
+    (void)state;
+    lg_volume* slab = make_slab(4, 0.5);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(16);
+    lg_light* overhead = make_distant(0, 0, -1, 2.0);
+    lg_light* oblique = make_distant(sin(PI / 3), 0, -cos(PI / 3), 2.0);
+    lg_scene* scene = make_scene(slab, overhead, 0.5, 0.5, 1);
+    double single;
+
+    render_centre(scene, camera, params, &single, NULL);
+    assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 1.0), 0.005, "overhead sun");
+    lg_scene_release(scene);
+
+    scene = make_scene(slab, oblique, 0.5, 0.5, 1);
+    render_centre(scene, camera, params, &single, NULL);
+    assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 0.5), 0.01, "sun at 60 degrees");
+    lg_scene_release(scene);
+
+    lg_light_release(oblique);
+    lg_light_release(overhead);
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+/* A thin slab (1/16 unit, tau = 0.2) lit by a point light on the axis: single scattering
+ * follows the irradiance I / d^2 (the slab's thickness changes d by under 1%). */
+static void point_light_falls_off_with_inverse_square(void** state) {
+    (void)state;
+    const double h = 1.0 / 64;
+    double origin[3] = {-(64 - 1) * h / 2, -(64 - 1) * h / 2, 0.5 * h};
+    lg_volume* slab = test_box(ctx, 64, 64, 4, h, origin, 1.0f); /* z in [0, 1/16] */
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(8);
+    double near_value, far_value, d;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        lg_params* p = test_params();
+        lg_light* light = NULL;
+        lg_scene* scene;
+        d = i == 0 ? 4.0 : 8.0;
+        LG_CHECK(lg_params_set_float3(p, "position", 0, 0, 1.0 / 32 + d));
+        LG_CHECK(lg_params_set_float(p, "intensity", 50));
+        LG_CHECK(lg_light_create(ctx, "point", p, &light));
+        lg_params_destroy(p);
+        scene = make_scene(slab, light, 1.6, 1.6, 1); /* tau = 3.2 * 1/16 = 0.2 */
+        render_centre(scene, camera, params, i == 0 ? &near_value : &far_value, NULL);
+        lg_scene_release(scene);
+        lg_light_release(light);
+    }
+    assert_close(near_value / far_value, 4.0, 0.01, "ratio for distances 4 and 8");
+    assert_close(near_value, slab_single_scattering(0.5, 50 / 16.0, 0.2, 1.0), 0.01, "absolute value at d = 4");
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+/* Without shadowing (shadow_density_scale 0), an environment of radiance L(w) gives single
+ * scattering albedo * (1 - e^{-tau}) * (1 / 4 pi) * integral of L over the sphere. */
+static void environment_light_without_shadows(void** state) {
+    (void)state;
+    lg_volume* slab = make_slab(1, 1);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(8);
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    lg_scene* scene;
+    double single;
+
+    /* Constant radiance 0.8. */
+    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    scene = make_scene(slab, sky, 0.5, 0.5, 0);
+    render_centre(scene, camera, params, &single, NULL);
+    assert_close(single, 0.5 * (1 - exp(-1.0)) * 0.8, 1e-4, "constant environment");
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_params_destroy(p);
+
+    /* A lat-long map with a gradient and a hot spot, importance-sampled with its pdf. */
+    {
+        const int w = 32, hgt = 16;
+        float* map = (float*)calloc((size_t)w * hgt * 4, sizeof(float));
+        char path[512];
+        double integral = 0;
+        int x, y;
+        lg_aov_buffer buffer;
+        assert_non_null(map);
+        for (y = 0; y < hgt; ++y)
+            for (x = 0; x < w; ++x) {
+                float v = 0.2f + 0.05f * (float)y + (x == 5 && y == 4 ? 40.0f : 0.0f);
+                float* px = &map[((size_t)y * w + x) * 4];
+                px[0] = px[1] = px[2] = v;
+                px[3] = 1;
+                integral += v * (2 * PI / w) * (cos(PI * y / hgt) - cos(PI * (y + 1) / hgt));
+            }
+        buffer.aov = LG_AOV_BEAUTY;
+        buffer.reserved = 0;
+        buffer.data = map;
+        buffer.pixel_stride = 4;
+        buffer.row_stride = 4 * w;
+        snprintf(path, sizeof path, "%s/lg_test_envmap.exr", test_tmp_dir());
+        LG_CHECK(lg_image_write(ctx, path, w, hgt, &buffer, 1, NULL));
+        free(map);
+
+        p = test_params();
+        LG_CHECK(lg_params_set_string(p, "map", path));
+        LG_CHECK(lg_params_set_int(p, "samples", 16));
+        LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+        lg_params_destroy(p);
+        scene = make_scene(slab, sky, 0.5, 0.5, 0);
+        render_centre(scene, camera, params, &single, NULL);
+        assert_close(single, 0.5 * (1 - exp(-1.0)) * integral / (4 * PI), 0.02, "environment map");
+        lg_scene_release(scene);
+        lg_light_release(sky);
+    }
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+/* Scattering colour acts per channel; a zero channel of scattering scatters nothing. */
+static void channels_are_independent(void** state) {
+    (void)state;
+    lg_volume* slab = make_slab(1, 1);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(4);
+    lg_light* sun = make_distant(0, 0, -1, 1.0);
+    lg_params* p = test_params();
+    lg_scene* scene = NULL;
+    test_image img = test_image_alloc(16, 16);
+    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 1.0));
+    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.0, 1.0));
+    LG_CHECK(lg_scene_create(ctx, slab, &sun, 1, p, &scene));
+    test_render(ctx, scene, camera, params, &img);
+    assert_close(test_centre_mean(img.single, 3, 0, 16, 16, 8), slab_single_scattering(0.5, 1, 1, 1), 0.005, "red");
+    assert_true(test_centre_mean(img.single, 3, 1, 16, 16, 8) == 0.0);
+    assert_close(test_centre_mean(img.single, 3, 2, 16, 16, 8), slab_single_scattering(0.5, 1, 2, 1), 0.005, "blue");
+    test_image_free(&img);
+    lg_params_destroy(p);
+    lg_scene_release(scene);
+    lg_light_release(sun);
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(transmittance_of_homogeneous_slab),
+        cmocka_unit_test(single_scattering_of_slab_under_distant_light),
+        cmocka_unit_test(point_light_falls_off_with_inverse_square),
+        cmocka_unit_test(environment_light_without_shadows),
+        cmocka_unit_test(channels_are_independent),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
