@@ -1,1 +1,10 @@
+# Small VDB files for the error-path tests, generated at test time (ctest fixture).
+set(LG_FIXTURE_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_executable(make_vdb_fixtures fixtures/make_vdb_fixtures.cpp)
+target_link_libraries(make_vdb_fixtures PRIVATE OpenVDB::openvdb)
+add_test(NAME make_vdb_fixtures COMMAND ${CMAKE_COMMAND} -E make_directory ${LG_FIXTURE_DIR})
+add_test(NAME write_vdb_fixtures COMMAND make_vdb_fixtures ${LG_FIXTURE_DIR})
+set_tests_properties(make_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_dir LABELS "c")
+set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures FIXTURES_REQUIRED vdb_dir LABELS "c")
+
 add_subdirectory(c)

@@ -219,9 +219,10 @@ openvdb::FloatGrid::Ptr gridFromDense(const float* values, int nx, int ny, int n
                                               ", " + std::to_string(j) + ", " + std::to_string(k) +
                                               ") is not finite");
         }
-    // OpenVDB's Dense with LayoutXYZ is z-fastest; ours is x-fastest, i.e. LayoutZYX.
+    // Ours is x-fastest; OpenVDB names layouts by the order of the strides from fastest, so
+    // this is LayoutXYZ (the test dense_volume_layout_and_bounds pins it down).
     const openvdb::CoordBBox box(openvdb::Coord(0), openvdb::Coord(nx - 1, ny - 1, nz - 1));
-    openvdb::tools::Dense<const float, openvdb::tools::LayoutZYX> dense(box, values);
+    openvdb::tools::Dense<const float, openvdb::tools::LayoutXYZ> dense(box, values);
     auto grid = openvdb::FloatGrid::create(0.0f);
     openvdb::tools::copyFromDense(dense, *grid, /*tolerance=*/0.0f);
     openvdb::tools::pruneInactive(grid->tree());

@@ -15,3 +15,5 @@ function(lg_c_test name)
 endfunction()
 
 lg_c_test(test_physics)
+lg_c_test(test_volume)
+set_tests_properties(test_volume PROPERTIES FIXTURES_REQUIRED vdb_fixtures)
