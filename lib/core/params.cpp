@@ -59,6 +59,11 @@ std::string didYouMean(const std::string& name, const std::vector<std::string>& 
     return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
+// "an int", "a float", ...
+std::string withArticle(ParamType type) {
+    return std::string(type == ParamType::Int ? "an " : "a ") + paramTypeName(type);
+}
+
 std::string formatNumber(double v) {
     std::ostringstream out;
     out << v;
@@ -94,7 +99,7 @@ void ParamDict::setInt(const std::string& name, int64_t value) {
         return;
     }
     if (type != ParamType::Int)
-        fail(Status::InvalidArgument, "parameter '" + name + "' is a " + paramTypeName(type) +
+        fail(Status::InvalidArgument, "parameter '" + name + "' is " + withArticle(type) +
                                           ", not an int");
     ParamValue v;
     v.type = ParamType::Int;
@@ -105,7 +110,7 @@ void ParamDict::setInt(const std::string& name, int64_t value) {
 void ParamDict::setFloat(const std::string& name, double value) {
     const ParamType type = expectedType(name);
     if (type != ParamType::Float)
-        fail(Status::InvalidArgument, "parameter '" + name + "' is a " + paramTypeName(type) +
+        fail(Status::InvalidArgument, "parameter '" + name + "' is " + withArticle(type) +
                                           ", not a float");
     if (!std::isfinite(value))
         fail(Status::InvalidArgument, "parameter '" + name + "' must be finite, got " +
@@ -119,7 +124,7 @@ void ParamDict::setFloat(const std::string& name, double value) {
 void ParamDict::setFloat3(const std::string& name, Vec3 value) {
     const ParamType type = expectedType(name);
     if (type != ParamType::Float3)
-        fail(Status::InvalidArgument, "parameter '" + name + "' is a " + paramTypeName(type) +
+        fail(Status::InvalidArgument, "parameter '" + name + "' is " + withArticle(type) +
                                           ", not a float3");
     for (int i = 0; i < 3; ++i)
         if (!std::isfinite(value[i]))
@@ -135,7 +140,7 @@ void ParamDict::setFloat3(const std::string& name, Vec3 value) {
 void ParamDict::setString(const std::string& name, const std::string& value) {
     const ParamType type = expectedType(name);
     if (type != ParamType::String)
-        fail(Status::InvalidArgument, "parameter '" + name + "' is a " + paramTypeName(type) +
+        fail(Status::InvalidArgument, "parameter '" + name + "' is " + withArticle(type) +
                                           ", not a string");
     ParamValue v;
     v.type = ParamType::String;
