@@ -19,3 +19,11 @@ lg_c_test(test_volume)
 set_tests_properties(test_volume PROPERTIES FIXTURES_REQUIRED vdb_fixtures)
 lg_c_test(test_api)
 lg_c_test(test_render)
+
+# Image round trips read the files back with OpenImageIO itself.
+add_executable(test_image_io test_image_io.cpp)
+target_link_libraries(test_image_io PRIVATE lightgraph OpenImageIO::OpenImageIO PkgConfig::CMOCKA)
+target_compile_options(test_image_io PRIVATE ${LG_WARNINGS})
+add_test(NAME test_image_io COMMAND test_image_io)
+set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
+  ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};OCIO=")
