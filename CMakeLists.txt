@@ -85,6 +85,7 @@ target_link_options(lightgraph PRIVATE
   "LINKER:--version-script=${PROJECT_SOURCE_DIR}/lib/lightgraph.map" "LINKER:--no-undefined")
 
 add_subdirectory(examples)
+add_subdirectory(bench)
 if(LG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

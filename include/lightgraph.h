@@ -215,6 +215,12 @@ LG_API lg_status lg_volume_create_dense(lg_context* context, const float* densit
 LG_API lg_status lg_volume_create_procedural(lg_context* context, const char* kind,
                                              const lg_params* params, lg_volume** out);
 
+/* Writes the volume's grids to an OpenVDB file (density as its grid name, emission likewise;
+ * dense and procedural volumes name them "density" and "temperature"), so that
+ * lg_volume_open reads it back. Useful to export procedural or dense volumes to other tools.
+ * @return LG_OK; LG_ERROR_IO (cannot write); LG_ERROR_INVALID_ARGUMENT (NULL). Since 0.1. */
+LG_API lg_status lg_volume_write(const lg_volume* volume, const char* path);
+
 LG_API lg_status lg_volume_retain(lg_volume* volume);
 LG_API lg_status lg_volume_release(lg_volume* volume);
 

@@ -56,10 +56,10 @@ int runDemo(const DemoOptions& options) {
 
         Handle<lg_light, lg_light_release> sun, sky;
         check(lg_light_create(ctx.h, "distant",
-                              Params().f3("direction", -0.55, -0.75, -0.35).f3("color", 1.0, 0.92, 0.82).f("intensity", 3.0).p,
+                              Params().f3("direction", 0.6, -0.55, -0.45).f3("color", 1.0, 0.9, 0.78).f("intensity", 7.0).p,
                               &sun.h));
         check(lg_light_create(ctx.h, "environment",
-                              Params().f3("color", 0.35, 0.5, 0.8).f("intensity", 0.6).i("samples", 2).p, &sky.h));
+                              Params().f3("color", 0.35, 0.5, 0.8).f("intensity", 0.35).p, &sky.h));
         lg_light* lights[] = {sun.h, sky.h};
 
         Handle<lg_scene, lg_scene_release> scene;

@@ -105,6 +105,14 @@ lg_status lg_volume_create_procedural(lg_context* context, const char* kind, con
     });
 }
 
+lg_status lg_volume_write(const lg_volume* volume, const char* path) {
+    return guard(__func__, [&] {
+        require(volume, "volume");
+        require(path, "path");
+        lg::writeVolume(*volume->volume, path);
+    });
+}
+
 lg_status lg_volume_retain(lg_volume* volume) { return lg::api::retain(__func__, volume); }
 lg_status lg_volume_release(lg_volume* volume) { return lg::api::release(__func__, volume); }
 

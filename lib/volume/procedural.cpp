@@ -83,12 +83,15 @@ const Blob kBlobs[] = {
 };
 
 double cloudDensity(const GradientNoise& noise, Vec3 p) {
-    double shape = -1;
+    constexpr double kDetail = 0.55, kBias = 0.05;
+    double shape = -1e9;
     for (const Blob& b : kBlobs) shape = std::max(shape, 1.0 - length(p - b.centre) / b.radius);
+    // Far outside every blob even the strongest detail (|fbm| < 1.2) cannot reach density.
+    if (shape + 1.2 * kDetail - kBias <= 0) return 0;
     // Flat base: fade out below y = -0.5.
     const double base = std::clamp((p.y + 0.62) / 0.12, 0.0, 1.0);
     const double detail = noise.fbm(p * 3.0, 5);
-    const double d = (shape + 0.55 * detail - 0.05) * base;
+    const double d = (shape + kDetail * detail - kBias) * base;
     return std::clamp(d * 3.0, 0.0, 1.0);
 }
 

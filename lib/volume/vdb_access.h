@@ -46,11 +46,30 @@ private:
 };
 
 // Trilinear lookups in one float grid by index position. One instance per thread.
+// The common case, a stencil inside one leaf brick, reads the brick's buffer directly instead
+// of making eight accessor lookups; anything else goes through OpenVDB's BoxSampler.
 class GridSampler {
 public:
     explicit GridSampler(const openvdb::FloatGrid& grid) : accessor_(grid.getConstAccessor()) {}
-    float sample(const openvdb::Vec3d& indexPosition) const {
-        return openvdb::tools::BoxSampler::sample(accessor_, indexPosition);
+
+    float sample(const openvdb::Vec3d& u) const {
+        const openvdb::Coord ijk = openvdb::Coord::floor(u);
+        constexpr int kMask = int(openvdb::FloatTree::LeafNodeType::DIM) - 1;
+        if ((ijk.x() & kMask) != kMask && (ijk.y() & kMask) != kMask && (ijk.z() & kMask) != kMask) {
+            if (const auto* leaf = accessor_.probeConstLeaf(ijk)) {
+                using Leaf = openvdb::FloatTree::LeafNodeType;
+                const float* v = leaf->buffer().data();
+                const openvdb::Index o = Leaf::coordToOffset(ijk);
+                constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
+                const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
+                const auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+                const float c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
+                const float c10 = lerp(v[o + dx], v[o + dx + dz], fz);
+                const float c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
+                return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
+            }
+        }
+        return openvdb::tools::BoxSampler::sample(accessor_, u);
     }
 
 private:

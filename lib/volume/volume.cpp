@@ -244,9 +244,21 @@ std::shared_ptr<const Volume> createDenseVolume(const float* density, const floa
     openvdb::FloatGrid::Ptr emissionGrid;
     if (emission) {
         emissionGrid = gridFromDense(emission, nx, ny, nz, xform, "emission");
-        emissionGrid->setName("emission");
+        emissionGrid->setName("temperature");  // the default emission grid name of openVolume
     }
     return std::make_shared<Volume>(finishGrids(densityGrid, emissionGrid), std::move(description));
+}
+
+void writeVolume(const Volume& volume, const std::string& path) {
+    openvdb::GridPtrVec grids{volume.grids().density};
+    if (volume.grids().emission) grids.push_back(volume.grids().emission);
+    try {
+        openvdb::io::File file(path);
+        file.write(grids);
+        file.close();
+    } catch (const std::exception& e) {
+        fail(Status::Io, "cannot write '" + path + "': " + e.what());
+    }
 }
 
 std::vector<VdbGridInfo> inspectVdb(const std::string& path) {

@@ -57,6 +57,9 @@ std::shared_ptr<const Volume> createDenseVolume(const float* density, const floa
                                                 int nx, int ny, int nz, double voxelSize,
                                                 Vec3 origin, std::string description);
 
+// Writes the density (and emission) grids to an OpenVDB file. Throws Io.
+void writeVolume(const Volume& volume, const std::string& path);
+
 // One grid of a VDB file, as `lightgraph info` and lg_vdb_inspect report it.
 struct VdbGridInfo {
     std::string name;

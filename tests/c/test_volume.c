@@ -249,6 +249,22 @@ static void procedural_cloud_is_deterministic(void** state) {
     assert_true(va > 1000 && va < 32 * 32 * 32);
     LG_CHECK(lg_volume_bounds(a, lo, hi));
     assert_true(lo[0] > -1 && hi[0] < 1 && lo[1] > -1 && hi[1] < 1);
+    {   /* Written to a VDB file and opened again: the same volume. */
+        char path[1024];
+        lg_volume* reread = NULL;
+        uint64_t vr;
+        double lo2[3], hi2[3];
+        snprintf(path, sizeof path, "%s/cloud32.vdb", test_tmp_dir());
+        LG_CHECK(lg_volume_write(a, path));
+        LG_CHECK(lg_volume_open(ctx, path, NULL, &reread));
+        LG_CHECK(lg_volume_active_voxels(reread, &vr));
+        LG_CHECK(lg_volume_bounds(reread, lo2, hi2));
+        assert_int_equal(vr, va);
+        assert_memory_equal(lo, lo2, sizeof lo);
+        assert_memory_equal(hi, hi2, sizeof hi);
+        lg_volume_release(reread);
+        LG_EXPECT_ERROR(lg_volume_write(a, "/nonexistent/dir/cloud.vdb"), LG_ERROR_IO, "/nonexistent/dir/cloud.vdb");
+    }
     LG_EXPECT_ERROR(lg_volume_create_procedural(ctx, "bunny", NULL, &a), LG_ERROR_INVALID_ARGUMENT, "bunny");
     LG_CHECK(lg_params_set_int(p, "resolution", 2));
     LG_EXPECT_ERROR(lg_volume_create_procedural(ctx, "cloud", p, &a), LG_ERROR_INVALID_ARGUMENT, "resolution");
