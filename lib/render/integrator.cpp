@@ -4,36 +4,18 @@
 #include <limits>
 #include <vector>
 
-#include "volume/vdb_access.h"
+#include "volume/march.h"
 
 namespace lg {
 
 namespace {
 
-constexpr double kFar = 1e30;  // "infinite" ray length, finite for the index-space clip
-
-openvdb::Vec3d toVdb(Vec3 v) { return {v.x, v.y, v.z}; }
-
-// The density grid's world -> index map as a matrix and offset (the grids are linear).
-struct IndexMap {
-    Mat3 inverseJacobian;
-    openvdb::Vec3d offset;  // index position of the world origin
-    double worldPerIndex;
-
-    explicit IndexMap(const openvdb::FloatGrid& grid) {
-        const auto& xform = grid.transform();
-        offset = xform.worldToIndex(openvdb::Vec3d(0, 0, 0));
-        for (int c = 0; c < 3; ++c) {
-            openvdb::Vec3d axis(0, 0, 0);
-            axis[c] = 1;
-            const openvdb::Vec3d col = xform.worldToIndex(axis) - offset;
-            for (int r = 0; r < 3; ++r) inverseJacobian.m[r][c] = col[r];
-        }
-        worldPerIndex = grid.voxelSize().x();
-    }
-    openvdb::Vec3d position(Vec3 world) const { return offset + toVdb(inverseJacobian * world); }
-    openvdb::Vec3d direction(Vec3 world) const { return toVdb(inverseJacobian * world); }
-};
+float minPositive(Rgb v) {
+    float m = std::numeric_limits<float>::infinity();
+    for (int c = 0; c < 3; ++c)
+        if (v[c] > 0) m = std::min(m, v[c]);
+    return m;
+}
 
 // A light with the index-space direction of its (constant) shadow rays precomputed.
 struct LightEntry {
@@ -52,38 +34,31 @@ struct Integrator::State {
     RenderSettings settings;
     IntegratorNeeds needs;
     IndexMap map;
-    SpanWalker primarySpans, shadowSpans;
+    SpanWalker primarySpans;
     GridSampler density;
+    ShadowMarcher shadows;
     std::unique_ptr<GridSampler> emission;
     const openvdb::math::Transform* emissionTransform = nullptr;  // when not sharing index space
     std::vector<LightEntry> lights;
-    double primaryStep, shadowStep;  // world units
-    // Russian roulette on shadow rays: the density depth at which the most transmissive
-    // channel reaches the cutoff, and the extra depth that halves it again.
-    double shadowRouletteDepth, shadowRouletteHalving;
+    double primaryStep;  // world units
+    bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
 
     State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
           primarySpans(s.emits() && n.emission && s.volume->grids().renderSpans
                            ? s.volume->grids().renderSpans.get()
                            : s.volume->grids().densitySpans.get()),
-          shadowSpans(s.volume->grids().densitySpans.get()),
-          density(*s.volume->grids().density) {
+          density(*s.volume->grids().density),
+          shadows(*s.volume, {s.shading.densityScale * s.shading.shadowDensityScale, s.shading.densityMax},
+                  rs.shadowStep * s.volume->voxelSize(), minPositive(s.shading.extinction), rs.cutoff) {
         const VolumeGrids& grids = s.volume->grids();
         needs.emission = n.emission && s.emits();
         if (needs.emission) {
             emission = std::make_unique<GridSampler>(*grids.emission);
             if (!grids.emissionSharesIndexSpace) emissionTransform = &grids.emission->transform();
         }
-        const double h = s.volume->voxelSize();
-        primaryStep = rs.primaryStep * h;
-        shadowStep = rs.shadowStep * h;
-        float minExtinction = std::numeric_limits<float>::max();
-        for (int c = 0; c < 3; ++c)
-            if (shading.extinction[c] > 0) minExtinction = std::min(minExtinction, shading.extinction[c]);
-        const bool roulette = rs.cutoff > 0 && minExtinction < std::numeric_limits<float>::max();
-        shadowRouletteDepth = roulette ? -std::log(double(rs.cutoff)) / minExtinction : kFar;
-        shadowRouletteHalving = roulette ? std::log(2.0) / minExtinction : kFar;
+        primaryStep = rs.primaryStep * s.volume->voxelSize();
+        castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         if (needs.lights) {
             for (const auto& light : s.lights) {
                 LightEntry e{light.get(), light->samples(), false, {}, {}};
@@ -97,33 +72,10 @@ struct Integrator::State {
         }
     }
 
-    // Transmittance from index position `index` towards a light, over world `distance`.
-    Rgb shadowTransmittance(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance, RandomStream& rng) {
-        const double tmax = std::min(distance, kFar);
-        if (!shadowSpans.start(index, indexPerWorld, map.worldPerIndex, 0, tmax)) return Rgb(1.0f);
-        const double step = shadowStep;
-        const double offset = rng.uniform() * step;  // jittered lattice anchored at the point
-        double depth = 0, rouletteAt = shadowRouletteDepth;
-        float weight = 1;
-        double t0, t1;
-        while (shadowSpans.next(t0, t1)) {
-            t1 = std::min(t1, tmax);
-            double k = std::ceil((t0 - offset) / step);
-            for (double t = offset + std::max(k, 0.0) * step; t <= t1; t += step) {
-                const float rho = shading.shadowDensity(density.sample(index + indexPerWorld * t));
-                if (rho <= 0) continue;
-                depth += double(rho) * step;
-                while (depth > rouletteAt) {  // unbiased early termination
-                    if (rng.uniform() < 0.5f) return Rgb();
-                    weight *= 2;
-                    rouletteAt += shadowRouletteHalving;
-                }
-            }
-            if (t1 >= tmax) break;
-        }
-        const Rgb& k = shading.extinction;
-        return Rgb(std::exp(-k.r * float(depth)), std::exp(-k.g * float(depth)),
-                   std::exp(-k.b * float(depth))) * weight;
+    Rgb shadowTransmittance(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                            RandomStream& rng) {
+        if (!castShadows) return Rgb(1.0f);
+        return ShadowMarcher::transmittance(shadows.march(index, indexPerWorld, distance, rng), shading.extinction);
     }
 
     // Irradiance-like estimate Σ_l (1/S_l) Σ_s value · T at a point (before the phase function).
@@ -159,7 +111,7 @@ struct Integrator::State {
         RadianceSample out;
         const openvdb::Vec3d indexOrigin = map.position(eye);
         const openvdb::Vec3d indexPerWorld = map.direction(dir);
-        if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFar)) return out;
+        if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFarDistance)) return out;
         const double step = primaryStep;
         const double offset = rng.uniform() * step;
         const Rgb& sigmaT = shading.extinction;

@@ -1,0 +1,109 @@
+// Ray marching through a Volume's density: the world -> index map and a shadow-ray marcher
+// that integrates a clamped, scaled density on a jittered lattice with Russian-roulette
+// termination. Shared by the renderer (shadow rays) and the LightGraph bake (vertex lighting)
+// so both integrate transmittance the same way. Include only where rays are marched.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "core/math.h"
+#include "core/rng.h"
+#include "volume/vdb_access.h"
+
+namespace lg {
+
+constexpr double kFarDistance = 1e30;  // "infinite" ray length, finite for the index-space clip
+
+inline openvdb::Vec3d toVdb(Vec3 v) { return {v.x, v.y, v.z}; }
+
+// The density grid's world -> index map as a matrix and offset (grids are linear).
+struct IndexMap {
+    Mat3 inverseJacobian;
+    openvdb::Vec3d offset;  // index position of the world origin
+    double worldPerIndex;
+
+    explicit IndexMap(const openvdb::FloatGrid& grid) {
+        const auto& xform = grid.transform();
+        offset = xform.worldToIndex(openvdb::Vec3d(0, 0, 0));
+        for (int c = 0; c < 3; ++c) {
+            openvdb::Vec3d axis(0, 0, 0);
+            axis[c] = 1;
+            const openvdb::Vec3d col = xform.worldToIndex(axis) - offset;
+            for (int r = 0; r < 3; ++r) inverseJacobian.m[r][c] = col[r];
+        }
+        worldPerIndex = grid.voxelSize().x();
+    }
+    openvdb::Vec3d position(Vec3 world) const { return offset + toVdb(inverseJacobian * world); }
+    openvdb::Vec3d direction(Vec3 world) const { return toVdb(inverseJacobian * world); }
+};
+
+// ρ' = clamp(ρ · scale, 0, max): how a use of the density (camera, shadow, graph) sees the grid.
+struct DensityMapping {
+    float scale = 1, max = std::numeric_limits<float>::max();
+    float operator()(float raw) const { return std::clamp(raw * scale, 0.0f, max); }
+};
+
+// Marches shadow rays through one volume. One instance per thread.
+class ShadowMarcher {
+public:
+    // `step` in world units; roulette starts when exp(-minExtinction * depth) < cutoff
+    // (cutoff 0 or no positive extinction: never).
+    ShadowMarcher(const Volume& volume, DensityMapping mapping, double step, float minExtinction, float cutoff)
+        : spans_(volume.grids().densitySpans.get()), density_(*volume.grids().density),
+          worldPerIndex_(volume.voxelSize()), mapping_(mapping), step_(step) {
+        const bool roulette = cutoff > 0 && minExtinction > 0 && std::isfinite(minExtinction);
+        rouletteDepth_ = roulette ? -std::log(double(cutoff)) / minExtinction : kFarDistance;
+        rouletteHalving_ = roulette ? std::log(2.0) / minExtinction : kFarDistance;
+    }
+
+    // Density depth ∫ρ' dt (world length x density) from index position `index` along
+    // `indexPerWorld` over world `distance`, and the roulette weight of the estimate (0 when
+    // terminated: the light is taken as blocked). Transmittance is weight · exp(-σ_t · depth).
+    struct Result {
+        double depth;
+        float weight;
+    };
+    Result march(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                 RandomStream& rng) {
+        const double tmax = std::min(distance, kFarDistance);
+        if (!spans_.start(index, indexPerWorld, worldPerIndex_, 0, tmax)) return {0, 1};
+        const double offset = rng.uniform() * step_;  // jittered lattice anchored at the point
+        double depth = 0, rouletteAt = rouletteDepth_;
+        float weight = 1;
+        double t0, t1;
+        while (spans_.next(t0, t1)) {
+            t1 = std::min(t1, tmax);
+            const double k = std::ceil((t0 - offset) / step_);
+            for (double t = offset + std::max(k, 0.0) * step_; t <= t1; t += step_) {
+                const float rho = mapping_(density_.sample(index + indexPerWorld * t));
+                if (rho <= 0) continue;
+                depth += double(rho) * step_;
+                while (depth > rouletteAt) {  // unbiased early termination
+                    if (rng.uniform() < 0.5f) return {depth, 0};
+                    weight *= 2;
+                    rouletteAt += rouletteHalving_;
+                }
+            }
+            if (t1 >= tmax) break;
+        }
+        return {depth, weight};
+    }
+
+    // Per-channel transmittance of a march result for extinction coefficients `sigmaT`.
+    static Rgb transmittance(const Result& r, Rgb sigmaT) {
+        if (r.weight == 0) return Rgb();
+        const float d = float(r.depth);
+        return Rgb(std::exp(-sigmaT.r * d), std::exp(-sigmaT.g * d), std::exp(-sigmaT.b * d)) * r.weight;
+    }
+
+private:
+    SpanWalker spans_;
+    GridSampler density_;
+    double worldPerIndex_;
+    DensityMapping mapping_;
+    double step_;
+    double rouletteDepth_, rouletteHalving_;
+};
+
+}  // namespace lg
