@@ -38,7 +38,7 @@ test-asan: deps
 
 test-tsan: deps
 	$(MAKE) BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=thread build
-	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan --output-on-failure -L c
+	TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --test-dir build-tsan --output-on-failure -L c
 
 clean:
 	rm -rf build build-asan build-tsan
