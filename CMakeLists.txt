@@ -58,12 +58,17 @@ add_library(lightgraph_objects OBJECT
   lib/scene/camera.cpp
   lib/scene/lights.cpp
   lib/scene/shading.cpp
+  lib/graph/graph_build.cpp
+  lib/graph/shortest_paths.cpp
+  lib/msg/bake.cpp
+  lib/msg/msg_io.cpp
   lib/render/integrator.cpp
   lib/render/settings.cpp
   lib/render/tile.cpp
   lib/image/image_io.cpp
   lib/api/api_core.cpp
   lib/api/api_objects.cpp
+  lib/api/api_msg.cpp
   lib/api/api_render.cpp
 )
 target_include_directories(lightgraph_objects

@@ -161,6 +161,8 @@ LG_API lg_status lg_params_unset(lg_params* params, const char* name);
 #define LG_SCOPE_SHADING     "shading"     /* lg_scene_create */
 #define LG_SCOPE_LIGHT       "light"       /* lg_light_create */
 #define LG_SCOPE_CAMERA      "camera"      /* lg_camera_create */
+#define LG_SCOPE_GRAPH       "graph"       /* lg_graph_create */
+#define LG_SCOPE_MSG         "msg"         /* lg_msg_bake */
 #define LG_SCOPE_RENDER      "render"      /* lg_render_tile */
 #define LG_SCOPE_IMAGE       "image"       /* lg_image_write */
 
@@ -302,6 +304,97 @@ LG_API lg_status lg_camera_retain(lg_camera* camera);
 LG_API lg_status lg_camera_release(lg_camera* camera);
 
 /* ============================================================================================
+ * Multiple scattering: create-graph, bake-MSG, the emission lookup and the MSG cache
+ *
+ * lg_graph_create throws λ random graphs into the volume and finds the least-occluded paths
+ * between their vertices; it depends on the volume and the extinction only. lg_msg_bake lights
+ * the vertices, diffuses the light along the paths and splats it into a sparse, coarse RGB grid
+ * (the MSG). When only the lights change, bake again with the same graph. Both are
+ * deterministic: results depend on the inputs and seeds, never on the thread count.
+ * ========================================================================================== */
+
+typedef struct lg_graph lg_graph;
+typedef struct lg_msg lg_msg;
+
+/* Builds the graphs of a scene (its lights are ignored). Parameters (scope "graph"):
+ * iterations, points, max_edges, connection_radius, scatter_density_scale, ... params may be NULL.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, bad parameter, empty volume);
+ *   LG_ERROR_CANCELLED. Since 0.1. */
+LG_API lg_status lg_graph_create(lg_context* context, const lg_scene* scene, const lg_params* params,
+                                 lg_graph** out);
+LG_API lg_status lg_graph_retain(lg_graph* graph);
+LG_API lg_status lg_graph_release(lg_graph* graph);
+
+/* Number of iterations (graphs). */
+LG_API lg_status lg_graph_iteration_count(const lg_graph* graph, size_t* out);
+/* Statistics of iteration `iteration`; any output may be NULL. `spacing` is the final minimum
+ * distance between its points (world units). */
+LG_API lg_status lg_graph_iteration_stats(const lg_graph* graph, size_t iteration, uint64_t* points,
+                                          uint64_t* edges, uint64_t* components, double* spacing);
+/* CPU seconds spent in a stage, summed over iterations: "points", "edges" (connection and
+ * marching) or "paths" (shortest paths). */
+LG_API lg_status lg_graph_stage_seconds(const lg_graph* graph, const char* stage, double* seconds);
+/* Bytes the graph keeps in memory (points, edges, cached path depths). */
+LG_API lg_status lg_graph_retained_bytes(const lg_graph* graph, uint64_t* bytes);
+/* Writes iteration `iteration` as an ASCII PLY file (vertices and edges, with each edge's
+ * density depth; with `msg`, also each vertex's received and diffused light). */
+LG_API lg_status lg_graph_write_ply(const lg_graph* graph, const lg_msg* msg, size_t iteration,
+                                    const char* path);
+
+/* Bakes an MSG from a graph, lit by the lights of `scene` (NULL: the graph's scene). The scene
+ * must share the graph's volume handle's volume and its density_scale, density_max,
+ * shadow_density_scale, absorption and scattering. Parameters (scope "msg"): grid_factor,
+ * points_per_kernel, ... params may be NULL.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT; LG_ERROR_CANCELLED. Since 0.1. */
+LG_API lg_status lg_msg_bake(lg_context* context, const lg_graph* graph, const lg_scene* scene,
+                             const lg_params* params, lg_msg** out);
+LG_API lg_status lg_msg_retain(lg_msg* msg);
+LG_API lg_status lg_msg_release(lg_msg* msg);
+
+/* MSG voxel size (world units) and number of active voxels; outputs may be NULL. */
+LG_API lg_status lg_msg_info(const lg_msg* msg, double* voxel_size, uint64_t* active_voxels);
+/* CPU seconds of a bake stage: "lighting", "diffusion" (summed over iterations) or
+ * "rasterization" (wall clock). 0 for an MSG read from a file. */
+LG_API lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, double* seconds);
+/* Sum over the vertices of iteration `iteration` of the light they received and of the light
+ * after diffusion (equal up to rounding: diffusion conserves energy). Baked MSGs only. */
+LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3],
+                                      double diffused[3]);
+
+/* What an MSG lookup returns at a world point x, for the scene the MSG belongs to:
+ *  LG_MSG_RAW       M(x): the grid's diffused light, trilinear (an irradiance-like quantity,
+ *                   albedo-weighted once, before the phase function).
+ *  LG_MSG_RADIANCE  the multiple-scattering source radiance S(x) = M(x) · albedo · 1/(4π) ·
+ *                   clamp(ρ(x), 0, 1)^scatter_mask_power · scatter_scale, with ρ the scaled,
+ *                   clamped density. lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
+ *                   like an emitter of radiance S: use it where a host weights sources so.
+ *  LG_MSG_EMISSION  the same as an emission coefficient per world length, σ_t(x) · S(x), for
+ *                   hosts whose volume emission is per unit length (e.g. Cycles).
+ * The density-masked forms give a host the look of lg_render_tile. */
+typedef int32_t lg_msg_quantity;
+#define LG_MSG_RAW      0
+#define LG_MSG_RADIANCE 1
+#define LG_MSG_EMISSION 2
+
+/* Looks up one world point. Thread-safe. */
+LG_API lg_status lg_msg_sample(const lg_msg* msg, lg_msg_quantity quantity, const double position[3],
+                               float rgb_out[3]);
+/* Looks up `count` points: point k is positions[k*position_stride .. +2], its RGB goes to
+ * rgb_out[k*rgb_stride .. +2] (strides in floats, >= 3). Thread-safe; equals the scalar call. */
+LG_API lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity, size_t count,
+                                     const float* positions, int64_t position_stride, float* rgb_out,
+                                     int64_t rgb_stride);
+
+/* Writes the MSG as a .vdb file: a vec3 grid "ms" and metadata (library version, parameters,
+ * seeds, the volume's name and bounds). */
+LG_API lg_status lg_msg_write(const lg_msg* msg, const char* path);
+/* Reads an MSG written by lg_msg_write for `scene` (a scene over the same volume).
+ * @return LG_OK; LG_ERROR_IO; LG_ERROR_FORMAT (not VDB, corrupt, wrong grid type, no
+ *   LightGraph metadata); LG_ERROR_NOT_FOUND (no "ms" grid); LG_ERROR_INVALID_ARGUMENT (baked for
+ *   a volume with other bounds). */
+LG_API lg_status lg_msg_read(lg_context* context, const lg_scene* scene, const char* path, lg_msg** out);
+
+/* ============================================================================================
  * Rendering
  * ========================================================================================== */
 
@@ -329,12 +422,9 @@ typedef struct lg_aov_buffer {
     int64_t row_stride;
 } lg_aov_buffer;
 
-/* Multiple-scattering grid; created by the multiple-scattering API (a later version). */
-typedef struct lg_msg lg_msg;
-
 /* Renders the pixels [x0, x0+tile_width) x [y0, y0+tile_height) of a width x height image
- * (row 0 at the top) into the given AOV buffers; only the AOVs listed are computed. `msg` may
- * be NULL (no multiple scattering). Parameters (scope "render"): samples, seed, primary_step,
+ * (row 0 at the top) into the given AOV buffers; only the AOVs listed are computed. `msg`
+ * (NULL: no multiple scattering) adds its source radiance (LG_MSG_RADIANCE) along camera rays. Parameters (scope "render"): samples, seed, primary_step,
  * shadow_step (voxels), cutoff ... params may be NULL. The result is bit-identical for any
  * tiling, tile order and thread count. Thread-safe: tiles may be rendered concurrently.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL scene/camera/buffer data, zero or absurd image

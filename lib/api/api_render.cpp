@@ -83,8 +83,6 @@ lg_status lg_render_tile(lg_context* context, const lg_scene* scene, const lg_ca
         require(context, "context");
         require(scene, "scene");
         require(camera, "camera");
-        if (msg)
-            lg::fail(Status::Unsupported, "multiple-scattering grids are not available in this version; pass NULL");
         checkImageSize(width, height);
         if (tile_width <= 0 || tile_height <= 0 || x0 < 0 || y0 < 0 || x0 > width - tile_width ||
             y0 > height - tile_height)
@@ -95,7 +93,8 @@ lg_status lg_render_tile(lg_context* context, const lg_scene* scene, const lg_ca
         const lg::AovTargets targets = collectTargets(buffers, buffer_count, tile_width, tile_height);
         const lg::RenderSettings settings = lg::RenderSettings::fromParams(lg::ParamReader(dictOf(params), LG_SCOPE_RENDER));
         const lg::TileRegion region{width, height, x0, y0, tile_width, tile_height};
-        lg::renderTile(context->context, *scene->scene, *camera->camera, settings, region, targets);
+        lg::renderTile(context->context, *scene->scene, *camera->camera, msg ? msg->msg.get() : nullptr, settings,
+                       region, targets);
     });
 }
 

@@ -11,6 +11,8 @@
 #include "core/context.h"
 #include "core/error.h"
 #include "core/params.h"
+#include "graph/graph.h"
+#include "msg/msg.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
 #include "scene/scene.h"
@@ -39,6 +41,12 @@ struct lg_scene : lg_refcounted {
 };
 struct lg_camera : lg_refcounted {
     std::shared_ptr<const lg::Camera> camera;
+};
+struct lg_graph : lg_refcounted {
+    std::shared_ptr<const lg::Graph> graph;
+};
+struct lg_msg : lg_refcounted {
+    std::shared_ptr<const lg::Msg> msg;
 };
 struct lg_vdb_info {
     std::vector<lg::VdbGridInfo> grids;

@@ -67,6 +67,53 @@ std::vector<ParamSpec> buildRegistry() {
                    "Emission-grid value mapped to ramp position 0."),
         floatParam("shading", "emission_temperature_max", 1.0, -kBig, kBig, false,
                    "Emission-grid value mapped to ramp position 1 (must exceed the minimum)."),
+        floatParam("shading", "scatter_scale", 1.0, 0, kBig, false,
+                   "Multiplier of multiple scattering read from the multiple-scattering grid "
+                   "(1 adds the grid's estimate as it is)."),
+        floatParam("shading", "scatter_mask_power", 0.25, 0, 16, false,
+                   "Exponent p of the density mask clamp(density, 0, 1)^p that restores fine detail "
+                   "in the coarse multiple-scattering grid; 0 disables the mask."),
+
+        // --- graph: lg_graph_create (SPEC-lightgraph.md §2-3)
+        intParam("graph", "iterations", 10, 1, 1000000, "Number of independent random graphs (lambda)."),
+        intParam("graph", "seed", 0, 0, kMaxInt, "Seed of point throwing."),
+        intParam("graph", "points", 750, 2, 100000, "Target number of vertices per graph."),
+        intParam("graph", "max_edges", 12, 1, 256, "Maximum edges per vertex (nearest first)."),
+        floatParam("graph", "connection_radius", 1.7, 0, 100, true,
+                   "Edges join vertices closer than this multiple of the final minimum spacing."),
+        floatParam("graph", "initial_spacing", 0.13, 0, 10, true,
+                   "Initial minimum spacing of points, as a fraction of the mean extent of the volume."),
+        floatParam("graph", "dart_density", 0.001, 0, kBig, false,
+                   "Raw grid density a candidate point needs to be accepted."),
+        intParam("graph", "darts", 30000, 100, 100000000, "Candidate points thrown per graph."),
+        floatParam("graph", "growth_power", 0.17, 0, 1, true,
+                   "Exponent of the expected point count schedule that adapts the spacing."),
+        intParam("graph", "growth_checks", 100, 1, 100000, "Times the spacing adapts during throwing."),
+        floatParam("graph", "step", 3.0, 0.01, 1e4, false,
+                   "Step, in density voxels, of edge marching and of vertex shadow rays."),
+        floatParam("graph", "scatter_density_scale", 0.35, 0, kBig, false,
+                   "Density multiplier of the medium light diffuses through (edges, vertex shadows)."),
+        floatParam("graph", "scatter_density_min", 0.025, 0, kBig, false,
+                   "Minimum density along edges inside the volume's active region."),
+        floatParam("graph", "path_cutoff", 1e-6, 0, 0.1, false,
+                   "Paths whose transmittance (in the most transmissive channel) is below this carry no "
+                   "light and are not searched further; 0 keeps every path."),
+        intParam("graph", "path_cache_mb", 1024, 0, 1000000,
+                 "Memory for all-pairs path depths kept in the graph; above it paths are recomputed "
+                 "at every bake."),
+
+        // --- msg: lg_msg_bake (SPEC-lightgraph.md §3.7-3.11)
+        intParam("msg", "grid_factor", 4, 1, 64, "Multiple-scattering grid voxel size, in density voxels."),
+        intParam("msg", "points_per_kernel", 3, 1, 100000,
+                 "k: points per graph under the Gaussian kernel (the kernel holds k x iterations)."),
+        floatParam("msg", "kernel_tail_weight", 0.1, 0, 1, true, "Gaussian weight at the kernel radius."),
+        intParam("msg", "points_per_cell", 8, 1, 1000,
+                 "Points per cell targeted by the point-grid voxel size the kernel radius derives from."),
+        intParam("msg", "light_sample_scale", 10, 1, 1000,
+                 "Environment-light samples per vertex: this times the light's samples (when above 1)."),
+        floatParam("msg", "cutoff", 0.005, 0, 0.5, false,
+                   "Transmittance below which vertex shadow rays continue only by Russian roulette."),
+        intParam("msg", "seed", 0, 0, kMaxInt, "Seed of vertex lighting."),
 
         // --- light: lg_light_create
         float3Param("light", "direction", {0, -1, 0}, -kBig, kBig,

@@ -25,6 +25,13 @@ public:
     // Uniform in [0, 1): the top 24 bits, so the value is exact in float and never 1.
     float uniform() { return float(nextBits() >> 40) * 0x1.0p-24f; }
 
+    // An independent stream for another use of the same key (e.g. shadow rays vs the camera
+    // ray), so that what one use consumes never shifts the other's numbers.
+    RandomStream split(uint64_t salt) const { return RandomStream(hashKey(key_, salt)); }
+
+    // Uniform in [0, 1) with 53 bits, for picking among many items.
+    double uniformDouble() { return double(nextBits() >> 11) * 0x1.0p-53; }
+
 private:
     uint64_t key_;
     uint64_t counter_ = 0;

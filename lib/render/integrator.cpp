@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "msg/msg_grid.h"
 #include "volume/march.h"
 
 namespace lg {
@@ -40,10 +41,11 @@ struct Integrator::State {
     std::unique_ptr<GridSampler> emission;
     const openvdb::math::Transform* emissionTransform = nullptr;  // when not sharing index space
     std::vector<LightEntry> lights;
+    std::unique_ptr<MsgSampler> multiple;  // null: no multiple scattering
     double primaryStep;  // world units
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
 
-    State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n)
+    State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
           primarySpans(s.emits() && n.emission && s.volume->grids().renderSpans
                            ? s.volume->grids().renderSpans.get()
@@ -57,6 +59,7 @@ struct Integrator::State {
             emission = std::make_unique<GridSampler>(*grids.emission);
             if (!grids.emissionSharesIndexSpace) emissionTransform = &grids.emission->transform();
         }
+        if (msg && n.multiple) multiple = std::make_unique<MsgSampler>(*msg);
         primaryStep = rs.primaryStep * s.volume->voxelSize();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         if (needs.lights) {
@@ -112,6 +115,9 @@ struct Integrator::State {
         const openvdb::Vec3d indexOrigin = map.position(eye);
         const openvdb::Vec3d indexPerWorld = map.direction(dir);
         if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFarDistance)) return out;
+        // Shadow rays draw from their own stream: the camera ray's numbers (and so every AOV)
+        // stay the same whichever AOVs are requested.
+        RandomStream lightRng = rng.split(0x6c69676874ULL);
         const double step = primaryStep;
         const double offset = rng.uniform() * step;
         const Rgb& sigmaT = shading.extinction;
@@ -141,8 +147,10 @@ struct Integrator::State {
                     emissionWeight[c] = sigma > 0 ? opacity[c] / sigma : float(step);
                 }
                 if (needs.lights && !lights.empty())
-                    out.single += T * opacity * singleWeight * incidentLight(world, index, rng);
+                    out.single += T * opacity * singleWeight * incidentLight(world, index, lightRng);
                 if (!j.isBlack()) out.emission += T * emissionWeight * j;
+                if (multiple)
+                    out.multiple += T * opacity * MsgSampler::radiance(shading, multiple->raw(toVdb(world)), rho);
                 T = T * stepT;
                 if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
                     if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination
@@ -162,8 +170,8 @@ struct Integrator::State {
     }
 };
 
-Integrator::Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs)
-    : state_(std::make_unique<State>(scene, settings, needs)) {}
+Integrator::Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg)
+    : state_(std::make_unique<State>(scene, settings, needs, msg)) {}
 
 Integrator::~Integrator() = default;
 

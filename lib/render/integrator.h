@@ -24,11 +24,15 @@ struct RadianceSample {
 struct IntegratorNeeds {
     bool lights = true;
     bool emission = true;
+    bool multiple = true;  // only with a multiple-scattering grid
 };
+
+class Msg;
 
 class Integrator {
 public:
-    Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs);
+    // `msg` (may be null) supplies multiple scattering; it must outlive the integrator.
+    Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg);
     ~Integrator();
     Integrator(const Integrator&) = delete;
     Integrator& operator=(const Integrator&) = delete;

@@ -19,17 +19,18 @@ void writeRgb(const AovTarget& target, int x, int y, Rgb value) {
 
 }  // namespace
 
-void renderTile(const Context& context, const Scene& scene, const Camera& camera,
+void renderTile(const Context& context, const Scene& scene, const Camera& camera, const Msg* msg,
                 const RenderSettings& settings, const TileRegion& region, const AovTargets& targets) {
     IntegratorNeeds needs;
     needs.lights = targets.wants(Aov::Beauty) || targets.wants(Aov::Single);
     needs.emission = targets.wants(Aov::Beauty) || targets.wants(Aov::Emission);
+    needs.multiple = targets.wants(Aov::Beauty) || targets.wants(Aov::Multiple);
     Progress progress(context, "render", uint64_t(region.height));
     const float invSamples = 1.0f / float(settings.samples);
 
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, region.height), [&](const tbb::blocked_range<int>& rows) {
-            Integrator integrator(scene, settings, needs);
+            Integrator integrator(scene, settings, needs, msg);
             for (int row = rows.begin(); row != rows.end(); ++row) {
                 if (progress.cancelled()) return;
                 const int py = region.y0 + row;

@@ -15,8 +15,11 @@ struct TileRegion {
     int x0, y0, width, height;
 };
 
-// Throws Status::Cancelled if the context's progress callback cancels.
-void renderTile(const Context& context, const Scene& scene, const Camera& camera,
+class Msg;
+
+// `msg` (may be null) adds multiple scattering. Throws Status::Cancelled if the context's
+// progress callback cancels.
+void renderTile(const Context& context, const Scene& scene, const Camera& camera, const Msg* msg,
                 const RenderSettings& settings, const TileRegion& region, const AovTargets& targets);
 
 }  // namespace lg

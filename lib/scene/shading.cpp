@@ -95,6 +95,8 @@ Shading Shading::fromParams(const ParamReader& params) {
     s.emissionRamp = ColorRamp::parse(params.getString("emission_ramp"), "parameter 'emission_ramp'");
     s.temperatureMin = float(params.getFloat("emission_temperature_min"));
     s.temperatureMax = float(params.getFloat("emission_temperature_max"));
+    s.scatterScale = float(params.getFloat("scatter_scale"));
+    s.scatterMaskPower = float(params.getFloat("scatter_mask_power"));
     if (!(s.temperatureMax > s.temperatureMin))
         fail(Status::InvalidArgument,
              "parameter 'emission_temperature_max' (" + std::to_string(s.temperatureMax) +

@@ -39,6 +39,7 @@ struct Shading {
     float emissionScale = 0;
     ColorRamp emissionRamp;
     float temperatureMin = 0, temperatureMax = 1;
+    float scatterScale = 1, scatterMaskPower = 0.25f;  // multiple-scattering lookup
 
     // Derived (see finalize()).
     Rgb extinction;  // absorption + scattering

@@ -296,7 +296,7 @@ std::vector<VdbGridInfo> inspectVdb(const std::string& path) {
             infos.push_back(std::move(info));
         }
         file.close();
-    } catch (const openvdb::Exception& e) {
+    } catch (const std::exception& e) {  // corrupt files also surface as bad_alloc or I/O errors
         fail(Status::Format, "'" + path + "' is not a readable OpenVDB file: " + e.what());
     }
     return infos;

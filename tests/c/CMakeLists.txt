@@ -27,3 +27,4 @@ target_compile_options(test_image_io PRIVATE ${LG_WARNINGS})
 add_test(NAME test_image_io COMMAND test_image_io)
 set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};OCIO=")
+lg_c_test(test_multiple)

@@ -1,0 +1,219 @@
+// Entry points of multiple scattering: graphs, MSG bakes, lookups, the MSG cache.
+#include <string>
+
+#include "api/handles.h"
+#include "msg/msg_grid.h"
+
+using lg::Status;
+using lg::api::dictOf;
+using lg::api::guard;
+using lg::api::require;
+
+namespace {
+
+const lg::GraphIteration& iterationAt(const lg_graph* graph, size_t iteration) {
+    const auto& its = graph->graph->iterations;
+    if (iteration >= its.size())
+        lg::fail(Status::InvalidArgument, "iteration " + std::to_string(iteration) + " is out of range (the graph has " +
+                                              std::to_string(its.size()) + ")");
+    return its[iteration];
+}
+
+lg::MsgQuantity quantityOf(lg_msg_quantity q) {
+    if (q < LG_MSG_RAW || q > LG_MSG_EMISSION)
+        lg::fail(Status::InvalidArgument, "quantity " + std::to_string(q) +
+                                              " is not LG_MSG_RAW, LG_MSG_RADIANCE or LG_MSG_EMISSION");
+    return lg::MsgQuantity(q);
+}
+
+void checkFinite(const double* p, const char* what) {
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(p[i])) lg::fail(Status::InvalidArgument, std::string(what) + " is not finite");
+}
+
+}  // namespace
+
+extern "C" {
+
+lg_status lg_graph_create(lg_context* context, const lg_scene* scene, const lg_params* params, lg_graph** out) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(scene, "scene");
+        require(out, "out");
+        const lg::GraphSettings settings = lg::GraphSettings::fromParams(lg::ParamReader(dictOf(params), LG_SCOPE_GRAPH));
+        auto handle = std::make_unique<lg_graph>();
+        handle->graph = lg::createGraph(context->context, scene->scene, settings);
+        *out = handle.release();
+    });
+}
+
+lg_status lg_graph_retain(lg_graph* graph) { return lg::api::retain(__func__, graph); }
+lg_status lg_graph_release(lg_graph* graph) { return lg::api::release(__func__, graph); }
+
+lg_status lg_graph_iteration_count(const lg_graph* graph, size_t* out) {
+    return guard(__func__, [&] {
+        require(graph, "graph");
+        require(out, "out");
+        *out = graph->graph->iterations.size();
+    });
+}
+
+lg_status lg_graph_iteration_stats(const lg_graph* graph, size_t iteration, uint64_t* points, uint64_t* edges,
+                                   uint64_t* components, double* spacing) {
+    return guard(__func__, [&] {
+        require(graph, "graph");
+        const lg::GraphIteration& it = iterationAt(graph, iteration);
+        if (points) *points = it.points.size();
+        if (edges) *edges = it.edges.size();
+        if (components) *components = uint64_t(it.components);
+        if (spacing) *spacing = it.spacing;
+    });
+}
+
+lg_status lg_graph_stage_seconds(const lg_graph* graph, const char* stage, double* seconds) {
+    return guard(__func__, [&] {
+        require(graph, "graph");
+        require(stage, "stage");
+        require(seconds, "seconds");
+        const std::string s = stage;
+        const lg::Graph& g = *graph->graph;
+        if (s == "points") *seconds = g.secondsPoints;
+        else if (s == "edges") *seconds = g.secondsEdges;
+        else if (s == "paths") *seconds = g.secondsPaths;
+        else lg::fail(Status::InvalidArgument, "unknown stage '" + s + "'; expected points, edges or paths");
+    });
+}
+
+lg_status lg_graph_retained_bytes(const lg_graph* graph, uint64_t* bytes) {
+    return guard(__func__, [&] {
+        require(graph, "graph");
+        require(bytes, "bytes");
+        uint64_t total = 0;
+        for (const auto& it : graph->graph->iterations) total += it.retainedBytes();
+        *bytes = total;
+    });
+}
+
+lg_status lg_graph_write_ply(const lg_graph* graph, const lg_msg* msg, size_t iteration, const char* path) {
+    return guard(__func__, [&] {
+        require(graph, "graph");
+        require(path, "path");
+        iterationAt(graph, iteration);
+        lg::writeGraphPly(*graph->graph, msg ? msg->msg.get() : nullptr, int(iteration), path);
+    });
+}
+
+lg_status lg_msg_bake(lg_context* context, const lg_graph* graph, const lg_scene* scene, const lg_params* params,
+                      lg_msg** out) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(graph, "graph");
+        require(out, "out");
+        const lg::BakeSettings settings = lg::BakeSettings::fromParams(lg::ParamReader(dictOf(params), LG_SCOPE_MSG));
+        auto handle = std::make_unique<lg_msg>();
+        handle->msg = lg::bakeMsg(context->context, *graph->graph, scene ? scene->scene : graph->graph->scene, settings);
+        *out = handle.release();
+    });
+}
+
+lg_status lg_msg_retain(lg_msg* msg) { return lg::api::retain(__func__, msg); }
+lg_status lg_msg_release(lg_msg* msg) { return lg::api::release(__func__, msg); }
+
+lg_status lg_msg_info(const lg_msg* msg, double* voxel_size, uint64_t* active_voxels) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        if (voxel_size) *voxel_size = msg->msg->voxelSize();
+        if (active_voxels) *active_voxels = msg->msg->activeVoxels();
+    });
+}
+
+lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, double* seconds) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(stage, "stage");
+        require(seconds, "seconds");
+        const std::string s = stage;
+        const lg::Msg& m = *msg->msg;
+        if (s == "lighting") *seconds = m.secondsLighting;
+        else if (s == "diffusion") *seconds = m.secondsDiffusion;
+        else if (s == "rasterization") *seconds = m.secondsRasterization;
+        else lg::fail(Status::InvalidArgument, "unknown stage '" + s + "'; expected lighting, diffusion or rasterization");
+    });
+}
+
+lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3], double diffused[3]) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(received, "received");
+        require(diffused, "diffused");
+        const auto& v = msg->msg->vertices;
+        if (iteration >= v.size())
+            lg::fail(Status::InvalidArgument, "iteration " + std::to_string(iteration) + " is out of range (" +
+                                                  std::to_string(v.size()) + " baked iterations)");
+        for (int c = 0; c < 3; ++c) {
+            received[c] = diffused[c] = 0;
+            for (const lg::Rgb& x : v[iteration].received) received[c] += x[c];
+            for (const lg::Rgb& x : v[iteration].diffused) diffused[c] += x[c];
+        }
+    });
+}
+
+lg_status lg_msg_sample(const lg_msg* msg, lg_msg_quantity quantity, const double position[3], float rgb_out[3]) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(position, "position");
+        require(rgb_out, "rgb_out");
+        checkFinite(position, "position");
+        const lg::MsgSampler sampler(*msg->msg);
+        const lg::Rgb v = sampler.lookup({position[0], position[1], position[2]}, quantityOf(quantity));
+        rgb_out[0] = v.r;
+        rgb_out[1] = v.g;
+        rgb_out[2] = v.b;
+    });
+}
+
+lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity, size_t count, const float* positions,
+                              int64_t position_stride, float* rgb_out, int64_t rgb_stride) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        if (count == 0) return;
+        require(positions, "positions");
+        require(rgb_out, "rgb_out");
+        if (position_stride < 3 || rgb_stride < 3)
+            lg::fail(Status::InvalidArgument, "strides must be at least 3 floats");
+        const lg::MsgQuantity q = quantityOf(quantity);
+        const lg::MsgSampler sampler(*msg->msg);
+        for (size_t k = 0; k < count; ++k) {
+            const float* p = positions + int64_t(k) * position_stride;
+            const double x[3] = {p[0], p[1], p[2]};
+            checkFinite(x, ("positions[" + std::to_string(k) + "]").c_str());
+            const lg::Rgb v = sampler.lookup({x[0], x[1], x[2]}, q);
+            float* o = rgb_out + int64_t(k) * rgb_stride;
+            o[0] = v.r;
+            o[1] = v.g;
+            o[2] = v.b;
+        }
+    });
+}
+
+lg_status lg_msg_write(const lg_msg* msg, const char* path) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(path, "path");
+        lg::writeMsg(*msg->msg, path);
+    });
+}
+
+lg_status lg_msg_read(lg_context* context, const lg_scene* scene, const char* path, lg_msg** out) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(scene, "scene");
+        require(path, "path");
+        require(out, "out");
+        auto handle = std::make_unique<lg_msg>();
+        handle->msg = lg::readMsg(scene->scene, path);
+        *out = handle.release();
+    });
+}
+
+}  // extern "C"

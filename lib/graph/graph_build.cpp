@@ -1,0 +1,287 @@
+// create-graph, per iteration: adaptive dart throwing inside active voxels with a hash grid for
+// collisions, nearest-first edges, edge optical depth by ray marching, all-pairs Dijkstra.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/params.h"
+#include "core/rng.h"
+#include "graph/graph.h"
+#include "graph/point_grid.h"
+#include "volume/march.h"
+
+namespace lg {
+
+GraphSettings GraphSettings::fromParams(const ParamReader& p) {
+    GraphSettings s;
+    s.iterations = int(p.getInt("iterations"));
+    s.seed = uint32_t(p.getInt("seed"));
+    s.points = int(p.getInt("points"));
+    s.maxEdges = int(p.getInt("max_edges"));
+    s.connectionRadius = p.getFloat("connection_radius");
+    s.initialSpacing = p.getFloat("initial_spacing");
+    s.dartDensity = float(p.getFloat("dart_density"));
+    s.darts = int(p.getInt("darts"));
+    s.growthPower = p.getFloat("growth_power");
+    s.growthChecks = int(p.getInt("growth_checks"));
+    s.step = p.getFloat("step");
+    s.scatterDensityScale = float(p.getFloat("scatter_density_scale"));
+    s.scatterDensityMin = float(p.getFloat("scatter_density_min"));
+    s.pathCacheMegabytes = p.getInt("path_cache_mb");
+    s.pathCutoff = p.getFloat("path_cutoff");
+    if (s.growthChecks > s.darts)
+        fail(Status::InvalidArgument, "parameter 'growth_checks' (" + std::to_string(s.growthChecks) +
+                                          ") exceeds 'darts' (" + std::to_string(s.darts) + ")");
+    return s;
+}
+
+void GraphIteration::depthsFrom(int source, std::vector<float>& out, DijkstraScratch& scratch) const {
+    if (paths.empty()) {
+        shortestDepths(adjacency, source, out, scratch, maxDepth);
+        return;
+    }
+    const size_t n = points.size(), s = size_t(source);
+    out.resize(n);
+    for (size_t i = 0; i < n; ++i) out[i] = i == s ? 0.0f : paths[i < s ? pairIndex(i, s) : pairIndex(s, i)];
+}
+
+size_t GraphIteration::retainedBytes() const {
+    return points.size() * sizeof(Vec3) + edges.size() * sizeof(GraphEdge) +
+           adjacency.neighbours().size() * (sizeof(int32_t) + sizeof(float)) + points.size() * sizeof(int32_t) +
+           paths.size() * sizeof(float);
+}
+
+namespace {
+
+// Where candidates are drawn: the active voxels (and active tiles) of the density grid as
+// index boxes, picked in proportion to their voxel count.
+class CandidateRegion {
+public:
+    explicit CandidateRegion(const openvdb::FloatGrid& grid) {
+        for (auto it = grid.cbeginValueOn(); it; ++it) {
+            openvdb::CoordBBox box;
+            it.getBoundingBox(box);
+            boxes_.push_back(box);
+            total_ += double(box.volume());
+            cumulative_.push_back(total_);
+        }
+        unitBoxes_ = total_ == double(boxes_.size());  // voxels only: pick by index directly
+    }
+    bool empty() const { return boxes_.empty(); }
+    // A uniform index-space position in the union of the active voxels' cells.
+    openvdb::Vec3d draw(RandomStream& rng) const {
+        const double u = rng.uniformDouble() * total_;
+        const size_t k = std::min(unitBoxes_ ? size_t(u)
+                                             : size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), u) -
+                                                      cumulative_.begin()),
+                                  boxes_.size() - 1);
+        const openvdb::CoordBBox& b = boxes_[k];
+        const openvdb::Coord d = b.dim();
+        return {b.min().x() - 0.5 + double(rng.uniform()) * d.x(), b.min().y() - 0.5 + double(rng.uniform()) * d.y(),
+                b.min().z() - 0.5 + double(rng.uniform()) * d.z()};
+    }
+
+private:
+    std::vector<openvdb::CoordBBox> boxes_;
+    std::vector<double> cumulative_;
+    double total_ = 0;
+    bool unitBoxes_ = false;
+};
+
+double squaredDistance(const Vec3& a, const Vec3& b) {
+    const Vec3 d = a - b;
+    return dot(d, d);
+}
+
+// Everything one worker needs to build iterations: per-thread accessors and walkers.
+struct IterationBuilder {
+    const Volume& volume;
+    const Shading& shading;
+    const GraphSettings& settings;
+    const CandidateRegion& region;
+    const openvdb::FloatGrid& densityGrid;
+    GridSampler density;
+    SpanWalker spans;
+    IndexMap map;
+    DijkstraScratch scratch;
+    std::vector<float> row;
+
+    IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const CandidateRegion& r)
+        : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(densityGrid),
+          spans(v.grids().densitySpans.get()), map(densityGrid) {}
+
+    // SPEC §3.3 with candidates inside active voxels: the minimum spacing adapts so that about
+    // `points` darts are accepted by the end of the budget; stops once `points` are placed.
+    void throwPoints(GraphIteration& it, uint64_t iteration) {
+        RandomStream rng(hashKey(settings.seed, iteration, 0x706f696e7473ULL));
+        const Vec3 lo = volume.boundsMin(), hi = volume.boundsMax(), e = hi - lo;
+        const double meanExtent = (e.x + e.y + e.z) / 3;
+        const double spacing0 = meanExtent > 0 ? settings.initialSpacing * meanExtent : volume.voxelSize();
+        PointGrid occupied(lo - Vec3(1, 1, 1) * volume.voxelSize(), hi + Vec3(1, 1, 1) * volume.voxelSize(), spacing0);
+        double q = spacing0 * spacing0, qLast = q;
+        const int batch = settings.darts / settings.growthChecks;
+        int spacingRejections = 0, accepted = 0;  // in the current batch
+        for (int t = 0; t < settings.darts && int(it.points.size()) < settings.points; ++t) {
+            const openvdb::Vec3d index = region.draw(rng);
+            if ((t + 1) % batch == 0) {
+                const double expected = std::floor(settings.points * std::pow(double(t) / settings.darts, settings.growthPower));
+                const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
+                // Shrink only as far as the spacing is what turned darts away (the share of
+                // spacing rejections among darts that passed the density test): when the
+                // density rejects them a smaller spacing adds nothing, and compounding the
+                // shrink would collapse it, and the connection radius, towards 0 as the
+                // original's did (SPEC §8 B10). With no point yet, keep it too.
+                if (!it.points.empty()) {
+                    const int tested = spacingRejections + accepted;
+                    const double binding = tested > 0 ? double(spacingRejections) / tested : 0.0;
+                    q *= ratio >= 1 ? ratio : std::pow(ratio, binding);
+                }
+                spacingRejections = accepted = 0;
+            }
+            if (density.sample(index) < settings.dartDensity) continue;
+            const openvdb::Vec3d w = densityGrid.transform().indexToWorld(index);
+            const Vec3 p(w.x(), w.y(), w.z());
+            bool free = true;
+            occupied.near(p, std::sqrt(q), [&](int32_t i) { free = free && squaredDistance(p, it.points[i]) >= q; });
+            if (!free) {
+                ++spacingRejections;
+                continue;
+            }
+            occupied.insert(p, int32_t(it.points.size()));
+            it.points.push_back(p);
+            ++accepted;
+            qLast = q;
+        }
+        it.spacing = std::sqrt(qLast);
+    }
+
+    // Pairs within connection_radius x spacing, nearest first, at most max_edges per vertex.
+    void connect(GraphIteration& it) {
+        const double radius = settings.connectionRadius * it.spacing, r2 = radius * radius;
+        const Vec3 lo = volume.boundsMin() - Vec3(1, 1, 1) * volume.voxelSize();
+        const Vec3 hi = volume.boundsMax() + Vec3(1, 1, 1) * volume.voxelSize();
+        PointGrid grid(lo, hi, std::max(radius, 1e-12));
+        for (size_t i = 0; i < it.points.size(); ++i) grid.insert(it.points[i], int32_t(i));
+        struct Candidate {
+            double d2;
+            int32_t a, b;
+        };
+        std::vector<Candidate> pairs;
+        for (size_t i = 0; i < it.points.size(); ++i)
+            grid.near(it.points[i], radius, [&](int32_t j) {
+                if (j <= int32_t(i)) return;
+                const double d2 = squaredDistance(it.points[i], it.points[j]);
+                if (d2 < r2) pairs.push_back({d2, int32_t(i), j});
+            });
+        std::sort(pairs.begin(), pairs.end(), [](const Candidate& x, const Candidate& y) {
+            return x.d2 != y.d2 ? x.d2 < y.d2 : (x.a != y.a ? x.a < y.a : x.b < y.b);
+        });
+        std::vector<int> degree(it.points.size(), 0);
+        for (const Candidate& c : pairs) {
+            if (degree[c.a] >= settings.maxEdges || degree[c.b] >= settings.maxEdges) continue;
+            ++degree[c.a];
+            ++degree[c.b];
+            it.edges.push_back({c.a, c.b, 0.0f});
+        }
+    }
+
+    // Density depth of a segment: midpoint rule on equal sub-steps no longer than `step`, with
+    // the scatter-density floor applied inside the volume's active bricks (SPEC §3.5).
+    float segmentDepth(const Vec3& from, const Vec3& to) {
+        const double length = lg::length(to - from);
+        if (!(length > 0)) return 0;
+        const Vec3 dir = (to - from) / length;
+        const openvdb::Vec3d index = map.position(from), perWorld = map.direction(dir);
+        if (!spans.start(index, perWorld, map.worldPerIndex, 0, length)) return 0;
+        const double stepWorld = settings.step * volume.voxelSize();
+        const int steps = std::max(1, int(std::ceil(length / stepWorld)));
+        const double dt = length / steps;
+        double depth = 0, t0, t1;
+        while (spans.next(t0, t1)) {
+            const int k0 = std::max(0, int(std::ceil(t0 / dt - 0.5)));
+            for (int k = k0; k < steps; ++k) {
+                const double t = (k + 0.5) * dt;
+                if (t > t1) break;
+                depth += std::max(settings.scatterDensity(shading, density.sample(index + perWorld * t)),
+                                  settings.scatterDensityMin) * dt;
+            }
+            if (t1 >= length) break;
+        }
+        return float(depth);
+    }
+
+    void build(GraphIteration& it, uint64_t iteration, double& secondsPoints, double& secondsEdges, double& secondsPaths) {
+        using clock = std::chrono::steady_clock;
+        const auto t0 = clock::now();
+        throwPoints(it, iteration);
+        const auto t1 = clock::now();
+        connect(it);
+        for (GraphEdge& e : it.edges) e.depth = segmentDepth(it.points[e.a], it.points[e.b]);
+        it.adjacency = SparseGraph(int(it.points.size()), it.edges);
+        it.components = connectedComponents(it.adjacency);
+        // The most transmissive channel decides how far light can usefully travel.
+        float minExtinction = std::numeric_limits<float>::infinity();
+        for (int c = 0; c < 3; ++c)
+            if (shading.extinction[c] > 0) minExtinction = std::min(minExtinction, shading.extinction[c]);
+        it.maxDepth = settings.pathCutoff > 0 && std::isfinite(minExtinction)
+                          ? -std::log(settings.pathCutoff) / minExtinction
+                          : std::numeric_limits<double>::infinity();
+        const auto t2 = clock::now();
+        if (cachePaths(it.points.size())) {
+            const size_t n = it.points.size();
+            it.paths.resize(n * (n - 1) / 2);
+            for (size_t i = 0; i + 1 < n; ++i) {
+                shortestDepths(it.adjacency, int(i), row, scratch, it.maxDepth);
+                std::copy(row.begin() + long(i) + 1, row.end(), it.paths.begin() + long(it.pairIndex(i, i + 1)));
+            }
+        }
+        const auto t3 = clock::now();
+        secondsPoints = std::chrono::duration<double>(t1 - t0).count();
+        secondsEdges = std::chrono::duration<double>(t2 - t1).count();
+        secondsPaths = std::chrono::duration<double>(t3 - t2).count();
+    }
+
+    bool cachePaths(size_t n) const {
+        const double bytes = double(n) * double(n) / 2 * sizeof(float) * settings.iterations;
+        return n > 1 && bytes <= double(settings.pathCacheMegabytes) * 1024 * 1024;
+    }
+};
+
+}  // namespace
+
+std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr<const Scene> scene,
+                                         const GraphSettings& settings) {
+    const Volume& volume = *scene->volume;
+    if (volume.empty()) fail(Status::InvalidArgument, "the volume has no active voxels: nothing to build a graph in");
+    auto graph = std::make_shared<Graph>();
+    graph->scene = scene;
+    graph->settings = settings;
+    graph->iterations.resize(size_t(settings.iterations));
+    const CandidateRegion region(*volume.grids().density);
+    std::vector<double> seconds(size_t(settings.iterations) * 3, 0.0);
+    Progress progress(context, "graph", uint64_t(settings.iterations));
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, settings.iterations), [&](const tbb::blocked_range<int>& range) {
+            IterationBuilder builder(volume, scene->shading, settings, region);
+            for (int i = range.begin(); i != range.end(); ++i) {
+                if (progress.cancelled()) return;
+                double* s = &seconds[size_t(i) * 3];
+                builder.build(graph->iterations[size_t(i)], uint64_t(i), s[0], s[1], s[2]);
+                progress.advance(1);
+            }
+        });
+    });
+    progress.throwIfCancelled();
+    for (int i = 0; i < settings.iterations; ++i) {
+        graph->secondsPoints += seconds[size_t(i) * 3];
+        graph->secondsEdges += seconds[size_t(i) * 3 + 1];
+        graph->secondsPaths += seconds[size_t(i) * 3 + 2];
+    }
+    return graph;
+}
+
+}  // namespace lg

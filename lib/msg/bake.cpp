@@ -1,0 +1,297 @@
+// bake-MSG: vertex lighting (SPEC §3.7), diffusion with exact energy normalisation (§3.8),
+// aggregation and the point-grid voxel size (§3.9), MSG topology (§3.10) and the Gaussian
+// kernel estimate at every active MSG voxel (§3.11).
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <openvdb/points/PointConversion.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tree/LeafManager.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/params.h"
+#include "core/rng.h"
+#include "graph/point_grid.h"
+#include "msg/msg_grid.h"
+#include "volume/march.h"
+
+namespace lg {
+
+BakeSettings BakeSettings::fromParams(const ParamReader& p) {
+    BakeSettings s;
+    s.gridFactor = int(p.getInt("grid_factor"));
+    s.pointsPerKernel = int(p.getInt("points_per_kernel"));
+    s.kernelTailWeight = p.getFloat("kernel_tail_weight");
+    s.pointsPerCell = int(p.getInt("points_per_cell"));
+    s.lightSampleScale = int(p.getInt("light_sample_scale"));
+    s.cutoff = float(p.getFloat("cutoff"));
+    s.seed = uint32_t(p.getInt("seed"));
+    return s;
+}
+
+Msg::Msg(std::shared_ptr<const Scene> scene, std::unique_ptr<MsgGrid> grid)
+    : scene_(std::move(scene)), grid_(std::move(grid)) {}
+Msg::~Msg() = default;
+double Msg::voxelSize() const { return grid_->grid->voxelSize().x(); }
+uint64_t Msg::activeVoxels() const { return grid_->grid->activeVoxelCount(); }
+
+namespace {
+
+float minPositive(Rgb v) {
+    float m = std::numeric_limits<float>::infinity();
+    for (int c = 0; c < 3; ++c)
+        if (v[c] > 0) m = std::min(m, v[c]);
+    return m;
+}
+
+// Light arriving at graph vertices. One instance per thread.
+class VertexLighter {
+public:
+    VertexLighter(const Scene& lights, const GraphSettings& graph, const BakeSettings& bake)
+        : scene_(lights), shading_(lights.shading), graph_(graph), bake_(bake), map_(*lights.volume->grids().density),
+          shadows_(*lights.volume,
+                   {shading_.densityScale * shading_.shadowDensityScale * graph.scatterDensityScale, shading_.densityMax},
+                   graph.step * lights.volume->voxelSize(), minPositive(shading_.extinction), bake.cutoff),
+          density_(*lights.volume->grids().density) {
+        if (lights.emits()) emission_ = std::make_unique<GridSampler>(*lights.volume->grids().emission);
+    }
+
+    // L_v = albedo · Σ_lights mean(value · T) + emission, T through the scatter density.
+    Rgb light(const Vec3& p, RandomStream& rng) {
+        const openvdb::Vec3d index = map_.position(p);
+        Rgb sum;
+        for (const auto& light : scene_.lights) {
+            const int samples = light->samples() > 1 ? light->samples() * bake_.lightSampleScale : light->samples();
+            Rgb lightSum;
+            for (int s = 0; s < samples; ++s) {
+                const float u1 = rng.uniform(), u2 = rng.uniform();
+                const LightSample ls = light->sample(p, u1, u2);
+                if (ls.value.isBlack()) continue;
+                const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
+                lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+            }
+            sum += lightSum * (1.0f / float(samples));
+        }
+        Rgb result = sum * shading_.albedo;
+        if (emission_) result += emitted(p, index);
+        return result;
+    }
+
+private:
+    // An emitter of j per length in a medium of extinction σ glows with radiance j/σ; as light
+    // arriving from every direction that is 4π j/σ (σ floored by the scatter-density minimum).
+    Rgb emitted(const Vec3& p, const openvdb::Vec3d& index) {
+        const openvdb::Vec3d e = scene_.volume->grids().emissionSharesIndexSpace
+                                     ? index
+                                     : scene_.volume->grids().emission->transform().worldToIndex(toVdb(p));
+        const Rgb j = shading_.emission(emission_->sample(e));
+        const float rho = std::max(graph_.scatterDensity(shading_, density_.sample(index)), graph_.scatterDensityMin);
+        Rgb out;
+        for (int c = 0; c < 3; ++c) {
+            const float sigma = shading_.extinction[c] * rho;
+            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
+        }
+        return out;
+    }
+
+    const Scene& scene_;
+    const Shading& shading_;
+    const GraphSettings& graph_;
+    const BakeSettings& bake_;
+    IndexMap map_;
+    ShadowMarcher shadows_;
+    GridSampler density_;
+    std::unique_ptr<GridSampler> emission_;
+};
+
+// D_i = Σ_j T_ij / S_j · L_j with T_ij = exp(-σ_t · depth_ij) and S_j = Σ_i T_ij, per channel:
+// every column sums to one, so diffusion moves light and never creates or loses any.
+void diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<Rgb>& received,
+             std::vector<Rgb>& diffused, DijkstraScratch& scratch) {
+    const size_t n = it.points.size();
+    diffused.assign(n, Rgb());
+    std::vector<float> depth;
+    std::vector<Rgb> t(n);
+    for (size_t j = 0; j < n; ++j) {
+        if (received[j].isBlack()) continue;
+        it.depthsFrom(int(j), depth, scratch);
+        Rgb sum;
+        for (size_t i = 0; i < n; ++i) {
+            if (depth[i] == kUnreachable) {
+                t[i] = Rgb();
+                continue;
+            }
+            t[i] = Rgb(std::exp(-extinction.r * depth[i]), std::exp(-extinction.g * depth[i]),
+                       std::exp(-extinction.b * depth[i]));
+            sum += t[i];
+        }
+        // sum >= 1 per channel: T_jj = 1.
+        const Rgb share(received[j].r / sum.r, received[j].g / sum.g, received[j].b / sum.b);
+        for (size_t i = 0; i < n; ++i) diffused[i] += t[i] * share;
+    }
+}
+
+// Adapts the aggregated points to OpenVDB's PositionWrapper concept.
+struct PointPositions {
+    const std::vector<Vec3>& points;
+    size_t size() const { return points.size(); }
+    void getPos(size_t n, openvdb::Vec3d& xyz) const { xyz = {points[n].x, points[n].y, points[n].z}; }
+};
+
+// Active MSG voxels: every MSG voxel holding an active density voxel centre, dilated once in
+// all 26 directions (SPEC §3.10).
+openvdb::Vec3SGrid::Ptr msgTopology(const openvdb::FloatGrid& density, double voxelSize) {
+    auto mask = openvdb::BoolGrid::create(false);
+    const double inverse = 1.0 / voxelSize;
+    const auto toMsg = [&](const openvdb::Coord& c) {
+        return openvdb::Coord::floor(density.indexToWorld(c) * inverse + openvdb::Vec3d(1e-9));
+    };
+    for (auto it = density.cbeginValueOn(); it; ++it) {
+        if (it.isVoxelValue()) {
+            mask->tree().setValueOn(toMsg(it.getCoord()), true);
+        } else {  // active tile: its box in MSG index space
+            openvdb::CoordBBox box;
+            it.getBoundingBox(box);
+            openvdb::Coord lo = toMsg(box.min()), hi = toMsg(box.max());
+            mask->tree().fill(openvdb::CoordBBox(openvdb::Coord::minComponent(lo, hi), openvdb::Coord::maxComponent(lo, hi)),
+                              true, true);
+        }
+    }
+    openvdb::tools::dilateActiveValues(mask->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                       openvdb::tools::PRESERVE_TILES);
+    auto grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+    grid->setName("ms");
+    grid->setTransform(openvdb::math::Transform::createLinearTransform(voxelSize));
+    grid->tree().topologyUnion(mask->tree());
+    grid->tree().voxelizeActiveTiles();
+    return grid;
+}
+
+std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
+    std::ostringstream out;
+    out << "iterations=" << g.iterations << " graph_seed=" << g.seed << " points=" << g.points
+        << " max_edges=" << g.maxEdges << " connection_radius=" << g.connectionRadius
+        << " initial_spacing=" << g.initialSpacing << " dart_density=" << g.dartDensity << " darts=" << g.darts
+        << " step=" << g.step << " scatter_density_scale=" << g.scatterDensityScale
+        << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << b.gridFactor
+        << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight
+        << " points_per_cell=" << b.pointsPerCell << " light_sample_scale=" << b.lightSampleScale
+        << " cutoff=" << b.cutoff << " msg_seed=" << b.seed;
+    return out.str();
+}
+
+void checkCompatible(const Scene& graphScene, const Scene& lights) {
+    if (lights.volume != graphScene.volume)
+        fail(Status::InvalidArgument, "the scene to bake with has another volume than the graph's");
+    const Shading &a = graphScene.shading, &b = lights.shading;
+    const auto same = [](Rgb x, Rgb y) { return x.r == y.r && x.g == y.g && x.b == y.b; };
+    if (a.densityScale != b.densityScale || a.densityMax != b.densityMax ||
+        a.shadowDensityScale != b.shadowDensityScale || !same(a.absorption, b.absorption) ||
+        !same(a.scattering, b.scattering))
+        fail(Status::InvalidArgument,
+             "the scene to bake with differs from the graph's in density_scale, density_max, shadow_density_scale, "
+             "absorption or scattering; build a new graph for it");
+}
+
+}  // namespace
+
+std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
+                                   const BakeSettings& settings) {
+    using clock = std::chrono::steady_clock;
+    checkCompatible(*graph.scene, *lights);
+    const int iterations = int(graph.iterations.size());
+    std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
+    std::vector<double> seconds(size_t(iterations) * 2, 0.0);
+    Progress progress(context, "bake", uint64_t(iterations) + 1);
+
+    // Lighting and diffusion, per iteration in parallel; each keyed by (seed, iteration, vertex).
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, iterations), [&](const tbb::blocked_range<int>& range) {
+            VertexLighter lighter(*lights, graph.settings, settings);
+            DijkstraScratch scratch;
+            for (int i = range.begin(); i != range.end(); ++i) {
+                if (progress.cancelled()) return;
+                const GraphIteration& it = graph.iterations[size_t(i)];
+                VertexLight& v = vertices[size_t(i)];
+                const auto t0 = clock::now();
+                v.received.resize(it.points.size());
+                for (size_t p = 0; p < it.points.size(); ++p) {
+                    RandomStream rng(hashKey(settings.seed, uint64_t(i), uint64_t(p)));
+                    v.received[p] = lighter.light(it.points[p], rng);
+                }
+                const auto t1 = clock::now();
+                diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch);
+                seconds[size_t(i) * 2] = std::chrono::duration<double>(t1 - t0).count();
+                seconds[size_t(i) * 2 + 1] = std::chrono::duration<double>(clock::now() - t1).count();
+                progress.advance(1);
+            }
+        });
+    });
+    progress.throwIfCancelled();
+
+    // Aggregation in iteration order, then the kernel estimate at every active MSG voxel.
+    const auto t2 = clock::now();
+    std::vector<Vec3> points;
+    std::vector<Rgb> values;
+    for (int i = 0; i < iterations; ++i) {
+        const GraphIteration& it = graph.iterations[size_t(i)];
+        points.insert(points.end(), it.points.begin(), it.points.end());
+        values.insert(values.end(), vertices[size_t(i)].diffused.begin(), vertices[size_t(i)].diffused.end());
+    }
+    const Volume& volume = *lights->volume;
+    auto grid = std::make_unique<MsgGrid>();
+    grid->grid = msgTopology(*volume.grids().density, settings.gridFactor * volume.voxelSize());
+    double radius = 0;
+    if (!points.empty()) {
+        const double cell = openvdb::points::computeVoxelSize(PointPositions{points}, uint32_t(settings.pointsPerCell));
+        const double k = double(settings.pointsPerKernel) * iterations;
+        radius = std::cbrt(3 * k * cell * cell * cell / (32 * kPi));
+        const double twoSigma2 = -radius * radius / std::log(settings.kernelTailWeight);  // 2σ², weight(r) = tail
+        Vec3 lo = points[0], hi = points[0];
+        for (const Vec3& p : points)
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], p[a]);
+                hi[a] = std::max(hi[a], p[a]);
+            }
+        PointGrid near(lo, hi, radius);
+        for (size_t p = 0; p < points.size(); ++p) near.insert(points[p], int32_t(p));
+        const double r2 = radius * radius, h = grid->grid->voxelSize().x();
+        openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid->grid->tree());
+        context.run([&] {
+            leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
+                for (auto v = leaf.beginValueOn(); v; ++v) {
+                    const openvdb::Coord c = v.getCoord();
+                    const Vec3 x(c.x() * h, c.y() * h, c.z() * h);
+                    double weights = 0, sr = 0, sg = 0, sb = 0;
+                    near.near(x, radius, [&](int32_t p) {
+                        const Vec3 d = points[p] - x;
+                        const double d2 = dot(d, d);
+                        if (!(d2 < r2)) return;
+                        const double w = std::exp(-d2 / twoSigma2);
+                        weights += w;
+                        sr += w * values[p].r;
+                        sg += w * values[p].g;
+                        sb += w * values[p].b;
+                    });
+                    if (weights > 0) v.setValue(openvdb::Vec3s(float(sr / weights), float(sg / weights), float(sb / weights)));
+                }
+            });
+        });
+    }
+    auto msg = std::make_shared<Msg>(lights, std::move(grid));
+    msg->vertices = std::move(vertices);
+    msg->kernelRadius = radius;
+    msg->parameters = describeSettings(graph.settings, settings);
+    for (int i = 0; i < iterations; ++i) {
+        msg->secondsLighting += seconds[size_t(i) * 2];
+        msg->secondsDiffusion += seconds[size_t(i) * 2 + 1];
+    }
+    msg->secondsRasterization = std::chrono::duration<double>(clock::now() - t2).count();
+    progress.advance(1);
+    return msg;
+}
+
+}  // namespace lg

@@ -1,0 +1,79 @@
+// bake-MSG: light the vertices of a graph, diffuse that light along the least-occluded paths,
+// and splat it into a sparse low-resolution RGB grid (the multiple-scattering grid, MSG) that
+// renderers read as an in-scattering source. Immutable once baked; lookups are thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/context.h"
+#include "core/math.h"
+#include "graph/graph.h"
+#include "scene/scene.h"
+
+namespace lg {
+
+class ParamReader;
+
+// SPEC-lightgraph.md §3.7–3.11 constants, as parameters (scope "msg").
+struct BakeSettings {
+    int gridFactor = 4;          // MSG voxel = gridFactor x density voxel
+    int pointsPerKernel = 3;     // k: the kernel holds about k x iterations points
+    double kernelTailWeight = 0.1;  // Gaussian weight at the kernel radius
+    int pointsPerCell = 8;       // target of the point-grid voxel-size heuristic
+    int lightSampleScale = 10;   // environment samples per vertex = scale x samples (if samples > 1)
+    float cutoff = 0.005f;       // vertex shadow rays: Russian roulette below this transmittance
+    uint32_t seed = 0;
+
+    static BakeSettings fromParams(const ParamReader& params);
+};
+
+struct MsgGrid;  // the OpenVDB grid (msg/msg_grid.h)
+
+// What a lookup returns (see lightgraph.h, LG_MSG_*).
+enum class MsgQuantity : int32_t { Raw = 0, Radiance = 1, Emission = 2 };
+
+// Per-iteration vertex values, kept for statistics and debug output.
+struct VertexLight {
+    std::vector<Rgb> received;  // L_v: light arriving at each vertex (albedo-weighted) + emission
+    std::vector<Rgb> diffused;  // D_v: after diffusion along the paths
+};
+
+class Msg {
+public:
+    Msg(std::shared_ptr<const Scene> scene, std::unique_ptr<MsgGrid> grid);
+    ~Msg();
+
+    const Scene& scene() const { return *scene_; }
+    const MsgGrid& grid() const { return *grid_; }
+    double voxelSize() const;
+    uint64_t activeVoxels() const;
+
+    std::vector<VertexLight> vertices;  // empty for an MSG read from a file
+    double secondsLighting = 0, secondsDiffusion = 0, secondsRasterization = 0;
+    std::string parameters;  // "name=value ..." of the graph and bake, for the file's metadata
+    double kernelRadius = 0;
+
+private:
+    std::shared_ptr<const Scene> scene_;
+    std::unique_ptr<MsgGrid> grid_;
+};
+
+// Bakes an MSG from a graph, lighting it with `lights`' lights (a scene over the same volume
+// and extinction as the graph's). Throws Cancelled, InvalidArgument.
+std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
+                                   const BakeSettings& settings);
+
+// Writes the MSG as a vec3 grid "ms" with metadata. Throws Io.
+void writeMsg(const Msg& msg, const std::string& path);
+// Reads an MSG written by writeMsg for `scene` (whose volume must have the bounds recorded).
+// Throws Io, Format, NotFound, InvalidArgument.
+std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path);
+
+// Writes iteration `iteration` of a graph as an ASCII PLY: vertices (with received and
+// diffused light when `msg` has them) and edges (with their density depth).
+void writeGraphPly(const Graph& graph, const Msg* msg, int iteration, const std::string& path);
+
+}  // namespace lg

@@ -1,0 +1,58 @@
+// The OpenVDB side of an MSG: the vec3 grid and thread-local lookups of it. Include only where
+// the grid is built or sampled: it pulls in OpenVDB.
+#pragma once
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+
+#include "core/math.h"
+#include "msg/msg.h"
+#include "scene/shading.h"
+#include "volume/vdb_access.h"
+
+namespace lg {
+
+struct MsgGrid {
+    openvdb::Vec3SGrid::Ptr grid;  // uniform voxels of size h_MS, no translation; background 0
+};
+
+// Lookups of an MSG at world points, in any MsgQuantity. One instance per thread.
+class MsgSampler {
+public:
+    explicit MsgSampler(const Msg& msg)
+        : msg_(msg), accessor_(msg.grid().grid->getConstAccessor()), inverseVoxel_(1.0 / msg.voxelSize()),
+          density_(*msg.scene().volume->grids().density),
+          densityTransform_(msg.scene().volume->grids().density->transform()) {}
+
+    // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
+    Rgb raw(const openvdb::Vec3d& world) const {
+        const openvdb::Vec3s v = openvdb::tools::BoxSampler::sample(accessor_, world * inverseVoxel_);
+        return {v.x(), v.y(), v.z()};
+    }
+
+    // The in-scattering source radiance for primary density rho (scaled and clamped): what
+    // lg_render_tile weights by T (1 - e^{-σ_t Δ}).
+    static Rgb radiance(const Shading& s, Rgb raw, float rho) {
+        const float mask = s.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), s.scatterMaskPower) : 1.0f;
+        return raw * s.albedo * float(kInv4Pi * s.scatterScale * mask);
+    }
+
+    Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
+        const Rgb m = raw(world);
+        if (quantity == MsgQuantity::Raw) return m;
+        const Shading& s = msg_.scene().shading;
+        const float rho = s.primaryDensity(density_.sample(densityTransform_.worldToIndex(world)));
+        const Rgb source = radiance(s, m, rho);
+        if (quantity == MsgQuantity::Radiance) return source;
+        return source * s.extinction * rho;  // emission coefficient per world length
+    }
+
+private:
+    const Msg& msg_;
+    openvdb::Vec3SGrid::ConstAccessor accessor_;
+    double inverseVoxel_;
+    GridSampler density_;
+    const openvdb::math::Transform& densityTransform_;
+};
+
+}  // namespace lg

@@ -1,0 +1,115 @@
+// The MSG cache (.vdb with a vec3 grid "ms" and metadata) and PLY debug output of graphs.
+#include <fstream>
+#include <iomanip>
+
+#include "core/error.h"
+#include "lightgraph.h"
+#include "msg/msg_grid.h"
+
+namespace lg {
+
+namespace {
+
+constexpr const char* kGridName = "ms";
+constexpr const char* kFormatKey = "lightgraph_msg_format";
+constexpr int kFormatVersion = 1;
+
+openvdb::Vec3d vdbBounds(Vec3 v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+void writeMsg(const Msg& msg, const std::string& path) {
+    openvdb::initialize();
+    auto grid = msg.grid().grid->deepCopy();
+    grid->setName(kGridName);
+    grid->insertMeta(kFormatKey, openvdb::Int32Metadata(kFormatVersion));
+    grid->insertMeta("lightgraph_version", openvdb::StringMetadata(lg_version_string()));
+    grid->insertMeta("lightgraph_parameters", openvdb::StringMetadata(msg.parameters));
+    grid->insertMeta("lightgraph_volume", openvdb::StringMetadata(msg.scene().volume->description()));
+    grid->insertMeta("lightgraph_bounds_min", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMin())));
+    grid->insertMeta("lightgraph_bounds_max", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMax())));
+    grid->insertMeta("lightgraph_kernel_radius", openvdb::DoubleMetadata(msg.kernelRadius));
+    try {
+        openvdb::io::File file(path);
+        file.write({grid});
+        file.close();
+    } catch (const std::exception& e) {
+        fail(Status::Io, "cannot write '" + path + "': " + e.what());
+    }
+}
+
+std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
+    openvdb::initialize();
+    if (!std::ifstream(path, std::ios::binary)) fail(Status::Io, "cannot open '" + path + "' for reading");
+    openvdb::GridBase::Ptr base;
+    try {
+        openvdb::io::File file(path);
+        file.open(false);
+        if (!file.hasGrid(kGridName))
+            fail(Status::NotFound, "'" + path + "' has no grid named 'ms': not a LightGraph multiple-scattering grid");
+        base = file.readGrid(kGridName);
+        file.close();
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {  // corrupt files also surface as bad_alloc or I/O errors
+        fail(Status::Format, "'" + path + "' is not a readable OpenVDB file: " + e.what());
+    }
+    auto grid = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base);
+    if (!grid) fail(Status::Format, "grid 'ms' in '" + path + "' is a " + base->valueType() + " grid, not vec3s");
+    const auto format = grid->getMetadata<openvdb::Int32Metadata>(kFormatKey);
+    if (!format) fail(Status::Format, "grid 'ms' in '" + path + "' has no LightGraph metadata");
+    if (format->value() > kFormatVersion)
+        fail(Status::Unsupported, "'" + path + "' is MSG format " + std::to_string(format->value()) +
+                                      ", newer than this library reads (" + std::to_string(kFormatVersion) + ")");
+    if (!grid->transform().isLinear() || !grid->hasUniformVoxels())
+        fail(Status::Format, "grid 'ms' in '" + path + "' does not have uniform voxels");
+    const auto lo = grid->getMetadata<openvdb::Vec3DMetadata>("lightgraph_bounds_min");
+    const auto hi = grid->getMetadata<openvdb::Vec3DMetadata>("lightgraph_bounds_max");
+    const Volume& volume = *scene->volume;
+    const double tolerance = 1e-6 * (1 + length(volume.boundsMax() - volume.boundsMin()));
+    if (!lo || !hi || (lo->value() - vdbBounds(volume.boundsMin())).length() > tolerance ||
+        (hi->value() - vdbBounds(volume.boundsMax())).length() > tolerance)
+        fail(Status::InvalidArgument, "'" + path + "' was baked for a volume with other bounds than the scene's");
+    for (auto it = grid->cbeginValueOn(); it; ++it) {
+        const openvdb::Vec3s v = *it;
+        if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z()))
+            fail(Status::Format, "grid 'ms' in '" + path + "' has a non-finite value");
+    }
+    auto msgGrid = std::make_unique<MsgGrid>();
+    msgGrid->grid = grid;
+    auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
+    if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
+    if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();
+    return msg;
+}
+
+void writeGraphPly(const Graph& graph, const Msg* msg, int iteration, const std::string& path) {
+    if (iteration < 0 || iteration >= int(graph.iterations.size()))
+        fail(Status::InvalidArgument, "iteration " + std::to_string(iteration) + " is out of range (the graph has " +
+                                          std::to_string(graph.iterations.size()) + ")");
+    const GraphIteration& it = graph.iterations[size_t(iteration)];
+    const bool withLight = msg && size_t(iteration) < msg->vertices.size();
+    std::ofstream out(path);
+    if (!out) fail(Status::Io, "cannot write '" + path + "'");
+    out << "ply\nformat ascii 1.0\ncomment LightGraph graph, iteration " << iteration << "\n";
+    out << "element vertex " << it.points.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (withLight)
+        out << "property float received_r\nproperty float received_g\nproperty float received_b\n"
+               "property float diffused_r\nproperty float diffused_g\nproperty float diffused_b\n";
+    out << "element edge " << it.edges.size() << "\nproperty int vertex1\nproperty int vertex2\nproperty float depth\n"
+        << "end_header\n"
+        << std::setprecision(9);
+    for (size_t v = 0; v < it.points.size(); ++v) {
+        out << it.points[v].x << ' ' << it.points[v].y << ' ' << it.points[v].z;
+        if (withLight) {
+            const Rgb& r = msg->vertices[size_t(iteration)].received[v];
+            const Rgb& d = msg->vertices[size_t(iteration)].diffused[v];
+            out << ' ' << r.r << ' ' << r.g << ' ' << r.b << ' ' << d.r << ' ' << d.g << ' ' << d.b;
+        }
+        out << '\n';
+    }
+    for (const GraphEdge& e : it.edges) out << e.a << ' ' << e.b << ' ' << e.depth << '\n';
+    if (!out) fail(Status::Io, "writing '" + path + "' failed");
+}
+
+}  // namespace lg

@@ -1,0 +1,520 @@
+/* Multiple scattering through the public API: create-graph, bake-MSG, lookups, the MSG cache,
+ * rendering with an MSG, determinism, and the original implementation's bugs (SPEC §8). */
+#include "test_util.h"
+
+static lg_context* ctx;
+static lg_volume* cloud;
+static lg_light* sun;
+static lg_scene* scene;
+static lg_graph* graph;
+static lg_msg* msg;
+
+static lg_light* distant(double intensity) {
+    lg_params* p = test_params();
+    lg_light* light = NULL;
+    LG_CHECK(lg_params_set_float3(p, "direction", 0.5, -1, -0.3));
+    LG_CHECK(lg_params_set_float(p, "intensity", intensity));
+    LG_CHECK(lg_light_create(ctx, "distant", p, &light));
+    lg_params_destroy(p);
+    return light;
+}
+
+static lg_scene* scene_with(lg_volume* volume, lg_light* light, const char* extra_name, double extra) {
+    lg_params* p = test_params();
+    lg_scene* s = NULL;
+    LG_CHECK(lg_params_set_float(p, "density_scale", 6));
+    if (extra_name) LG_CHECK(lg_params_set_float(p, extra_name, extra));
+    LG_CHECK(lg_scene_create(ctx, volume, light ? &light : NULL, light ? 1 : 0, p, &s));
+    lg_params_destroy(p);
+    return s;
+}
+
+static lg_graph* graph_of(lg_context* c, const lg_scene* s, int iterations, int points) {
+    lg_params* p = test_params();
+    lg_graph* g = NULL;
+    LG_CHECK(lg_params_set_int(p, "iterations", iterations));
+    if (points) LG_CHECK(lg_params_set_int(p, "points", points));
+    LG_CHECK(lg_graph_create(c, s, p, &g));
+    lg_params_destroy(p);
+    return g;
+}
+
+static int setup(void** state) {
+    lg_params* p;
+    (void)state;
+    if (lg_context_create(&ctx) != LG_OK) return -1;
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "resolution", 32));
+    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
+    lg_params_destroy(p);
+    sun = distant(2.0);
+    scene = scene_with(cloud, sun, NULL, 0);
+    graph = graph_of(ctx, scene, 4, 0);
+    LG_CHECK(lg_msg_bake(ctx, graph, NULL, NULL, &msg));
+    return 0;
+}
+
+static int teardown(void** state) {
+    (void)state;
+    lg_msg_release(msg);
+    lg_graph_release(graph);
+    lg_scene_release(scene);
+    lg_light_release(sun);
+    lg_volume_release(cloud);
+    lg_context_release(ctx);
+    return 0;
+}
+
+/* A fixed set of lookup points across the cloud's box. */
+#define GRID_N 9
+static void probe_points(float* xyz) {
+    int i, j, k, n = 0;
+    for (k = 0; k < GRID_N; ++k)
+        for (j = 0; j < GRID_N; ++j)
+            for (i = 0; i < GRID_N; ++i) {
+                xyz[n++] = -0.9f + 1.8f * (float)i / (GRID_N - 1);
+                xyz[n++] = -0.9f + 1.8f * (float)j / (GRID_N - 1);
+                xyz[n++] = -0.9f + 1.8f * (float)k / (GRID_N - 1);
+            }
+}
+
+static void sample_all(const lg_msg* m, lg_msg_quantity q, float* rgb) {
+    float xyz[GRID_N * GRID_N * GRID_N * 3];
+    probe_points(xyz);
+    LG_CHECK(lg_msg_sample_batch(m, q, GRID_N * GRID_N * GRID_N, xyz, 3, rgb, 3));
+}
+
+static void graphs_meet_their_contract(void** state) {
+    size_t count = 0, i;
+    (void)state;
+    LG_CHECK(lg_graph_iteration_count(graph, &count));
+    assert_int_equal(count, 4);
+    for (i = 0; i < count; ++i) {
+        uint64_t points, edges, components;
+        double spacing;
+        LG_CHECK(lg_graph_iteration_stats(graph, i, &points, &edges, &components, &spacing));
+        assert_true(points >= 700 && points <= 750); /* target 750, never more */
+        assert_true(edges >= points && edges <= points * 12 / 2);
+        assert_true(components >= 1 && components < points / 10);
+        assert_true(spacing > 0.01 && spacing < 0.5);
+    }
+    LG_EXPECT_ERROR(lg_graph_iteration_stats(graph, count, NULL, NULL, NULL, NULL), LG_ERROR_INVALID_ARGUMENT, "out of range");
+    {
+        uint64_t bytes = 0;
+        double seconds = -1;
+        LG_CHECK(lg_graph_retained_bytes(graph, &bytes));
+        assert_true(bytes > 4 * 700 * 699 / 2); /* the cached path depths */
+        LG_CHECK(lg_graph_stage_seconds(graph, "paths", &seconds));
+        assert_true(seconds > 0);
+        LG_EXPECT_ERROR(lg_graph_stage_seconds(graph, "lunch", &seconds), LG_ERROR_INVALID_ARGUMENT, "lunch");
+    }
+}
+
+static void diffusion_conserves_energy(void** state) {
+    size_t i;
+    int c;
+    (void)state;
+    for (i = 0; i < 4; ++i) {
+        double received[3], diffused[3];
+        LG_CHECK(lg_msg_vertex_energy(msg, i, received, diffused));
+        for (c = 0; c < 3; ++c) {
+            assert_true(received[c] > 0);
+            assert_true(fabs(diffused[c] - received[c]) <= 1e-5 * received[c]);
+        }
+    }
+}
+
+static void no_light_and_no_emission_give_a_zero_grid(void** state) {
+    lg_scene* dark = scene_with(cloud, NULL, NULL, 0);
+    lg_msg* m = NULL;
+    float rgb[GRID_N * GRID_N * GRID_N * 3];
+    uint64_t active = 0;
+    int i;
+    (void)state;
+    LG_CHECK(lg_msg_bake(ctx, graph, dark, NULL, &m));
+    LG_CHECK(lg_msg_info(m, NULL, &active));
+    assert_true(active > 0);
+    sample_all(m, LG_MSG_RAW, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) assert_true(rgb[i] == 0.0f);
+    lg_msg_release(m);
+    lg_scene_release(dark);
+}
+
+static void grid_is_linear_in_light_intensity(void** state) {
+    lg_light* bright = distant(6.0);
+    lg_scene* s = scene_with(cloud, bright, NULL, 0);
+    lg_msg* m = NULL;
+    float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
+    int i, nonzero = 0;
+    (void)state;
+    LG_CHECK(lg_msg_bake(ctx, graph, s, NULL, &m)); /* the same graph: only the lights changed */
+    sample_all(msg, LG_MSG_RAW, a);
+    sample_all(m, LG_MSG_RAW, b);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) {
+        if (a[i] == 0) {
+            assert_true(b[i] == 0);
+            continue;
+        }
+        ++nonzero;
+        assert_true(fabs(b[i] / a[i] - 3.0) < 1e-5);
+    }
+    assert_true(nonzero > 50);
+    lg_msg_release(m);
+    lg_scene_release(s);
+    lg_light_release(bright);
+}
+
+static void bakes_are_bit_identical_across_threads_and_runs(void** state) {
+    lg_context* serial = NULL;
+    lg_graph* g = NULL;
+    lg_msg *m1 = NULL, *m2 = NULL;
+    float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3], c[GRID_N * GRID_N * GRID_N * 3];
+    (void)state;
+    LG_CHECK(lg_context_create(&serial));
+    LG_CHECK(lg_context_set_threads(serial, 1));
+    g = graph_of(serial, scene, 4, 0);
+    LG_CHECK(lg_msg_bake(serial, g, NULL, NULL, &m1));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m2));
+    sample_all(msg, LG_MSG_RAW, a);
+    sample_all(m1, LG_MSG_RAW, b);
+    sample_all(m2, LG_MSG_RAW, c);
+    assert_memory_equal(a, b, sizeof a);
+    assert_memory_equal(a, c, sizeof a);
+    lg_msg_release(m1);
+    lg_msg_release(m2);
+    lg_graph_release(g);
+    lg_context_release(serial);
+}
+
+static void batched_lookup_equals_scalar(void** state) {
+    float xyz[GRID_N * GRID_N * GRID_N * 3], rgb[GRID_N * GRID_N * GRID_N * 3];
+    lg_msg_quantity q;
+    int i;
+    (void)state;
+    probe_points(xyz);
+    for (q = LG_MSG_RAW; q <= LG_MSG_EMISSION; ++q) {
+        int nonzero = 0;
+        sample_all(msg, q, rgb);
+        for (i = 0; i < GRID_N * GRID_N * GRID_N; ++i) {
+            double p[3];
+            float one[3];
+            p[0] = xyz[i * 3];
+            p[1] = xyz[i * 3 + 1];
+            p[2] = xyz[i * 3 + 2];
+            LG_CHECK(lg_msg_sample(msg, q, p, one));
+            assert_memory_equal(one, rgb + i * 3, sizeof one);
+            nonzero += one[0] > 0;
+        }
+        assert_true(nonzero > 20);
+    }
+    {
+        double bad[3] = {0, NAN, 0};
+        float out[3];
+        LG_EXPECT_ERROR(lg_msg_sample(msg, LG_MSG_RAW, bad, out), LG_ERROR_INVALID_ARGUMENT, "not finite");
+        bad[1] = 0;
+        LG_EXPECT_ERROR(lg_msg_sample(msg, 7, bad, out), LG_ERROR_INVALID_ARGUMENT, "quantity");
+        LG_EXPECT_ERROR(lg_msg_sample_batch(msg, LG_MSG_RAW, 2, xyz, 2, rgb, 3), LG_ERROR_INVALID_ARGUMENT, "strides");
+    }
+}
+
+static void cache_round_trip_is_exact(void** state) {
+    char path[1024], other[1024];
+    lg_msg* back = NULL;
+    float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
+    (void)state;
+    snprintf(path, sizeof path, "%s/cloud_ms.vdb", test_tmp_dir());
+    LG_CHECK(lg_msg_write(msg, path));
+    LG_CHECK(lg_msg_read(ctx, scene, path, &back));
+    sample_all(msg, LG_MSG_RADIANCE, a);
+    sample_all(back, LG_MSG_RADIANCE, b);
+    assert_memory_equal(a, b, sizeof a);
+    lg_msg_release(back);
+
+    /* Wrong files are clear errors. */
+    LG_EXPECT_ERROR(lg_msg_read(ctx, scene, "/nonexistent/ms.vdb", &back), LG_ERROR_IO, "ms.vdb");
+    snprintf(other, sizeof other, "%s/cloud_density_only.vdb", test_tmp_dir());
+    LG_CHECK(lg_volume_write(cloud, other));
+    LG_EXPECT_ERROR(lg_msg_read(ctx, scene, other, &back), LG_ERROR_NOT_FOUND, "'ms'");
+    {   /* a truncated copy */
+        FILE* in = fopen(path, "rb");
+        FILE* out;
+        char buffer[4096];
+        size_t n = fread(buffer, 1, sizeof buffer, in);
+        fclose(in);
+        snprintf(other, sizeof other, "%s/cloud_ms_truncated.vdb", test_tmp_dir());
+        out = fopen(other, "wb");
+        fwrite(buffer, 1, n / 2, out);
+        fclose(out);
+        LG_EXPECT_ERROR(lg_msg_read(ctx, scene, other, &back), LG_ERROR_FORMAT, "cloud_ms_truncated.vdb");
+    }
+    {   /* baked for another volume */
+        lg_params* p = test_params();
+        lg_volume* big = NULL;
+        lg_scene* s = NULL;
+        LG_CHECK(lg_params_set_int(p, "resolution", 32));
+        LG_CHECK(lg_params_set_int(p, "seed", 3));
+        LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &big));
+        lg_params_destroy(p);
+        s = scene_with(big, sun, NULL, 0);
+        LG_EXPECT_ERROR(lg_msg_read(ctx, s, path, &back), LG_ERROR_INVALID_ARGUMENT, "other bounds");
+        /* and baking a graph with a scene of another volume is refused too */
+        LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, s, NULL, &back), LG_ERROR_INVALID_ARGUMENT, "another volume");
+        lg_scene_release(s);
+        lg_volume_release(big);
+    }
+    {
+        lg_scene* s = scene_with(cloud, sun, "shadow_density_scale", 0.5);
+        LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, s, NULL, &back), LG_ERROR_INVALID_ARGUMENT, "absorption");
+        lg_scene_release(s);
+    }
+}
+
+/* Two blobs far apart: disconnected graphs, finite grid (no NaN from empty columns). */
+static void disconnected_islands_stay_finite(void** state) {
+    const int n = 40;
+    float* d = (float*)calloc((size_t)n * n * n, sizeof(float));
+    double origin[3] = {-1, -1, -1};
+    lg_volume* islands = NULL;
+    lg_scene* s;
+    lg_graph* g;
+    lg_msg* m = NULL;
+    uint64_t components = 0;
+    float rgb[GRID_N * GRID_N * GRID_N * 3];
+    int i, j, k;
+    (void)state;
+    for (k = 0; k < n; ++k)
+        for (j = 0; j < n; ++j)
+            for (i = 0; i < n; ++i)
+                if ((i < 8 || i >= n - 8) && j >= 16 && j < 24 && k >= 16 && k < 24) d[i + n * (j + n * k)] = 1;
+    LG_CHECK(lg_volume_create_dense(ctx, d, NULL, n, n, n, 2.0 / n, origin, &islands));
+    free(d);
+    s = scene_with(islands, sun, NULL, 0);
+    g = graph_of(ctx, s, 2, 200);
+    LG_CHECK(lg_graph_iteration_stats(g, 0, NULL, NULL, &components, NULL));
+    assert_true(components >= 2);
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    sample_all(m, LG_MSG_RADIANCE, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) assert_true(isfinite(rgb[i]));
+    lg_msg_release(m);
+    lg_graph_release(g);
+    lg_scene_release(s);
+    lg_volume_release(islands);
+}
+
+/* SPEC §8 B1: the original kept its point counter across iterations run by one task, so later
+ * iterations came out nearly empty (and crashed). Every iteration must come close to its target
+ * (the adaptive spacing lands within a few percent of it) and never exceed it. */
+static void every_iteration_gets_its_points(void** state) {
+    lg_graph* g = graph_of(ctx, scene, 64, 100);
+    size_t i;
+    (void)state;
+    for (i = 0; i < 64; ++i) {
+        uint64_t points;
+        LG_CHECK(lg_graph_iteration_stats(g, i, &points, NULL, NULL, NULL));
+        assert_true(points >= 80 && points <= 100);
+    }
+    lg_graph_release(g);
+}
+
+/* SPEC §8 B10: with no point accepted at a growth check the original set the spacing to 0 for
+ * good (a graph without edges). Here darts that mostly miss a small dense core. */
+static void spacing_never_collapses(void** state) {
+    const int n = 32;
+    float* d = (float*)malloc(sizeof(float) * n * n * n);
+    double origin[3] = {-1, -1, -1};
+    lg_volume* sparse = NULL;
+    lg_scene* s;
+    lg_graph* g;
+    lg_params* p = test_params();
+    uint64_t points = 0, edges = 0;
+    double spacing = 0;
+    int i, j, k;
+    (void)state;
+    for (k = 0; k < n; ++k)
+        for (j = 0; j < n; ++j)
+            for (i = 0; i < n; ++i) {
+                int core = abs(i - 16) < 3 && abs(j - 16) < 3 && abs(k - 16) < 3;
+                d[i + n * (j + n * k)] = core ? 1.0f : 0.0005f; /* below the dart density of 0.001 */
+            }
+    LG_CHECK(lg_volume_create_dense(ctx, d, NULL, n, n, n, 2.0 / n, origin, &sparse));
+    free(d);
+    s = scene_with(sparse, sun, NULL, 0);
+    LG_CHECK(lg_params_set_int(p, "iterations", 1));
+    LG_CHECK(lg_params_set_int(p, "points", 50));
+    LG_CHECK(lg_graph_create(ctx, s, p, &g));
+    LG_CHECK(lg_graph_iteration_stats(g, 0, &points, &edges, NULL, &spacing));
+    assert_true(points > 10);
+    assert_true(spacing > 0);
+    assert_true(edges > 0);
+    lg_graph_release(g);
+    lg_params_destroy(p);
+    lg_scene_release(s);
+    lg_volume_release(sparse);
+}
+
+/* SPEC §8 B6 and U10: shadow rays leaving the volume see the light (every vertex of a thin
+ * slab under an overhead sun receives light), and a channel with no extinction or scattering
+ * gives finite, not NaN, values. */
+static void boundary_vertices_are_lit_and_zero_channels_are_finite(void** state) {
+    const double h = 1.0 / 16;
+    double origin[3] = {-1, -1, 0};
+    lg_volume* slab = test_box(ctx, 32, 32, 3, h, origin, 1.0f);
+    lg_params* p = test_params();
+    lg_scene* s = NULL;
+    lg_graph* g;
+    lg_msg* m = NULL;
+    char path[1024];
+    float rgb[GRID_N * GRID_N * GRID_N * 3];
+    double received[3], diffused[3];
+    int i;
+    (void)state;
+    LG_CHECK(lg_params_set_float3(p, "absorption", 0.1, 0.0, 0.1));
+    LG_CHECK(lg_params_set_float3(p, "scattering", 1.5, 0.0, 0.0));
+    LG_CHECK(lg_scene_create(ctx, slab, &sun, 1, p, &s));
+    lg_params_destroy(p);
+    g = graph_of(ctx, s, 1, 60);
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    LG_CHECK(lg_msg_vertex_energy(m, 0, received, diffused));
+    assert_true(received[0] > 0 && received[1] == 0 && received[2] == 0);
+    sample_all(m, LG_MSG_EMISSION, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) assert_true(isfinite(rgb[i]));
+    /* Every vertex received light: read them back from the PLY debug output. */
+    snprintf(path, sizeof path, "%s/slab_graph.ply", test_tmp_dir());
+    LG_CHECK(lg_graph_write_ply(g, m, 0, path));
+    {
+        FILE* f = fopen(path, "r");
+        char line[512];
+        int in_body = 0, vertices = 0, lit = 0;
+        uint64_t points;
+        assert_non_null(f);
+        LG_CHECK(lg_graph_iteration_stats(g, 0, &points, NULL, NULL, NULL));
+        while (fgets(line, sizeof line, f) && vertices < (int)points) {
+            float x, y, z, r, gg, b;
+            if (!in_body) {
+                in_body = strncmp(line, "end_header", 10) == 0;
+                continue;
+            }
+            assert_int_equal(sscanf(line, "%f %f %f %f %f %f", &x, &y, &z, &r, &gg, &b), 6);
+            ++vertices;
+            lit += r > 0;
+        }
+        fclose(f);
+        assert_int_equal(vertices, (int)points);
+        assert_int_equal(lit, vertices);
+    }
+    lg_msg_release(m);
+    lg_graph_release(g);
+    lg_scene_release(s);
+    lg_volume_release(slab);
+}
+
+static void one_and_a_thousand_iterations_work(void** state) {
+    lg_graph* g;
+    lg_msg* m = NULL;
+    size_t count = 0;
+    float rgb[GRID_N * GRID_N * GRID_N * 3];
+    int i;
+    (void)state;
+    g = graph_of(ctx, scene, 1, 0);
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    lg_msg_release(m);
+    lg_graph_release(g);
+    g = graph_of(ctx, scene, 1000, 40);
+    LG_CHECK(lg_graph_iteration_count(g, &count));
+    assert_int_equal(count, 1000);
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    sample_all(m, LG_MSG_RAW, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) assert_true(isfinite(rgb[i]) && rgb[i] >= 0);
+    lg_msg_release(m);
+    lg_graph_release(g);
+}
+
+static void rendering_adds_multiple_scattering(void** state) {
+    const int W = 40, H = 30;
+    lg_params* p = test_params();
+    lg_camera* camera = NULL;
+    float* beauty = (float*)calloc((size_t)W * H * 4, sizeof(float));
+    float* single = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* multiple = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* tiled = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    lg_aov_buffer b[3];
+    double sum_single = 0, sum_multiple = 0;
+    int i, y;
+    (void)state;
+    LG_CHECK(lg_params_set_float3(p, "position", 0, 0.2, 4));
+    LG_CHECK(lg_params_set_float3(p, "look_at", 0, 0, 0));
+    LG_CHECK(lg_params_set_float(p, "fov", 35));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    lg_params_destroy(p);
+    b[0].aov = LG_AOV_BEAUTY; b[0].reserved = 0; b[0].data = beauty; b[0].pixel_stride = 4; b[0].row_stride = 4 * W;
+    b[1].aov = LG_AOV_SINGLE; b[1].reserved = 0; b[1].data = single; b[1].pixel_stride = 3; b[1].row_stride = 3 * W;
+    b[2].aov = LG_AOV_MULTIPLE; b[2].reserved = 0; b[2].data = multiple; b[2].pixel_stride = 3; b[2].row_stride = 3 * W;
+    LG_CHECK(lg_render_tile(ctx, scene, camera, msg, NULL, W, H, 0, 0, W, H, b, 3));
+    for (i = 0; i < W * H; ++i) {
+        sum_single += single[i * 3];
+        sum_multiple += multiple[i * 3];
+        assert_true(multiple[i * 3] >= 0 && isfinite(multiple[i * 3]));
+        assert_true(fabsf(beauty[i * 4] - (single[i * 3] + multiple[i * 3])) <= 1e-5f * (1 + beauty[i * 4]));
+    }
+    assert_true(sum_multiple > 0.05 * sum_single);
+    /* Row by row, only the multiple AOV: the same values. */
+    for (y = 0; y < H; ++y) {
+        lg_aov_buffer one = {LG_AOV_MULTIPLE, 0, tiled + (size_t)y * W * 3, 3, 3 * W};
+        LG_CHECK(lg_render_tile(ctx, scene, camera, msg, NULL, W, H, 0, y, W, 1, &one, 1));
+    }
+    assert_memory_equal(tiled, multiple, sizeof(float) * W * H * 3);
+    free(beauty);
+    free(single);
+    free(multiple);
+    free(tiled);
+    lg_camera_release(camera);
+}
+
+static int32_t cancel(void* user, const char* stage, double fraction) {
+    (void)fraction;
+    (void)user;
+    return strcmp(stage, "render") != 0;
+}
+
+static void graph_and_bake_can_be_cancelled(void** state) {
+    lg_context* c = NULL;
+    lg_params* p = test_params();
+    lg_graph* g = NULL;
+    lg_msg* m = NULL;
+    (void)state;
+    LG_CHECK(lg_context_create(&c));
+    LG_CHECK(lg_context_set_progress_callback(c, cancel, NULL));
+    LG_CHECK(lg_params_set_int(p, "iterations", 8));
+    LG_EXPECT_ERROR(lg_graph_create(c, scene, p, &g), LG_ERROR_CANCELLED, "cancelled");
+    LG_EXPECT_ERROR(lg_msg_bake(c, graph, NULL, NULL, &m), LG_ERROR_CANCELLED, "cancelled");
+    LG_CHECK(lg_params_set_int(p, "iterations", 0));
+    LG_EXPECT_ERROR(lg_graph_create(ctx, scene, p, &g), LG_ERROR_INVALID_ARGUMENT, "'iterations'");
+    LG_CHECK(lg_params_set_int(p, "iterations", 1000000000));
+    LG_EXPECT_ERROR(lg_graph_create(ctx, scene, p, &g), LG_ERROR_INVALID_ARGUMENT, "'iterations'");
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "grid_factor", 0));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &m), LG_ERROR_INVALID_ARGUMENT, "'grid_factor'");
+    lg_params_destroy(p);
+    lg_context_release(c);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(graphs_meet_their_contract),
+        cmocka_unit_test(diffusion_conserves_energy),
+        cmocka_unit_test(no_light_and_no_emission_give_a_zero_grid),
+        cmocka_unit_test(grid_is_linear_in_light_intensity),
+        cmocka_unit_test(bakes_are_bit_identical_across_threads_and_runs),
+        cmocka_unit_test(batched_lookup_equals_scalar),
+        cmocka_unit_test(cache_round_trip_is_exact),
+        cmocka_unit_test(disconnected_islands_stay_finite),
+        cmocka_unit_test(every_iteration_gets_its_points),
+        cmocka_unit_test(spacing_never_collapses),
+        cmocka_unit_test(boundary_vertices_are_lit_and_zero_channels_are_finite),
+        cmocka_unit_test(one_and_a_thousand_iterations_work),
+        cmocka_unit_test(rendering_adds_multiple_scattering),
+        cmocka_unit_test(graph_and_bake_can_be_cancelled),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
