@@ -1,3 +1,8 @@
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+set(LG_TEST_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared test volumes")
+set(LG_TEST_TMP "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY ${LG_TEST_TMP})
+
 # Small VDB files for the error-path tests, generated at test time (ctest fixture).
 set(LG_FIXTURE_DIR "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_executable(make_vdb_fixtures fixtures/make_vdb_fixtures.cpp)
@@ -8,3 +13,4 @@ set_tests_properties(make_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_dir LABELS 
 set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures FIXTURES_REQUIRED vdb_dir LABELS "c")
 
 add_subdirectory(c)
+add_subdirectory(internal)

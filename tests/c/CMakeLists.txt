@@ -1,8 +1,3 @@
-pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
-
-set(LG_TEST_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Directory of the shared test volumes")
-set(LG_TEST_TMP "${CMAKE_CURRENT_BINARY_DIR}/tmp")
-file(MAKE_DIRECTORY ${LG_TEST_TMP})
 
 # One cmocka executable per area of the public C API; each is a ctest test labelled "c".
 function(lg_c_test name)
@@ -28,3 +23,4 @@ add_test(NAME test_image_io COMMAND test_image_io)
 set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};OCIO=")
 lg_c_test(test_multiple)
+set_tests_properties(test_multiple PROPERTIES FIXTURES_SETUP cloud_graph)

@@ -99,6 +99,12 @@ static void graphs_meet_their_contract(void** state) {
         assert_true(spacing > 0.01 && spacing < 0.5);
     }
     LG_EXPECT_ERROR(lg_graph_iteration_stats(graph, count, NULL, NULL, NULL, NULL), LG_ERROR_INVALID_ARGUMENT, "out of range");
+    {   /* a real graph for the Floyd-Warshall oracle of test_shortest_paths */
+        char path[1024];
+        snprintf(path, sizeof path, "%s/cloud_graph.ply", test_tmp_dir());
+        LG_CHECK(lg_graph_write_ply(graph, NULL, 0, path));
+        LG_EXPECT_ERROR(lg_graph_write_ply(graph, NULL, 99, path), LG_ERROR_INVALID_ARGUMENT, "out of range");
+    }
     {
         uint64_t bytes = 0;
         double seconds = -1;

@@ -1,0 +1,8 @@
+# White-box tests of pure-C++ parts of the core, compiled from their sources (no OpenVDB).
+add_executable(test_shortest_paths test_shortest_paths.cpp ${PROJECT_SOURCE_DIR}/lib/graph/shortest_paths.cpp)
+target_include_directories(test_shortest_paths PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_shortest_paths PRIVATE PkgConfig::CMOCKA)
+target_compile_options(test_shortest_paths PRIVATE ${LG_WARNINGS})
+add_test(NAME test_shortest_paths COMMAND test_shortest_paths)
+set_tests_properties(test_shortest_paths PROPERTIES LABELS "c" TIMEOUT 300 FIXTURES_REQUIRED cloud_graph
+  ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
