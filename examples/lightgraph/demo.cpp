@@ -68,6 +68,18 @@ int runDemo(const DemoOptions& options) {
         check(lg_camera_create(ctx.h, Params().f3("position", 0.0, 0.35, 4.6).f3("look_at", 0.0, 0.0, 0.0).f("fov", 40).p,
                                &camera.h));
 
+        // Multiple scattering: graphs through the cloud, light diffused along them, baked into a
+        // coarse grid the renderer reads as an in-scattering source.
+        Handle<lg_graph, lg_graph_release> graph;
+        Handle<lg_msg, lg_msg_release> msg;
+        const auto bakeStart = std::chrono::steady_clock::now();
+        if (options.iterations > 0) {
+            check(lg_graph_create(ctx.h, scene.h, Params().i("iterations", options.iterations).p, &graph.h));
+            check(lg_msg_bake(ctx.h, graph.h, nullptr, nullptr, &msg.h));
+            if (!options.msgPath.empty()) check(lg_msg_write(msg.h, options.msgPath.c_str()));
+        }
+        const double bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
+
         const int w = options.width, h = options.height;
         std::vector<float> beauty(size_t(w) * h * 4), single(size_t(w) * h * 3), multiple(single.size()),
             emission(single.size());
@@ -78,15 +90,16 @@ int runDemo(const DemoOptions& options) {
             {LG_AOV_EMISSION, 0, emission.data(), 3, 3 * int64_t(w)},
         };
         const auto start = std::chrono::steady_clock::now();
-        check(lg_render_tile(ctx.h, scene.h, camera.h, nullptr, Params().i("samples", options.samples).p, w, h, 0, 0,
+        check(lg_render_tile(ctx.h, scene.h, camera.h, msg.h, Params().i("samples", options.samples).p, w, h, 0, 0,
                              w, h, buffers, 4));
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         check(lg_image_write(ctx.h, options.exrPath.c_str(), w, h, buffers, 4, nullptr));
         if (!options.previewPath.empty())
             check(lg_image_write(ctx.h, options.previewPath.c_str(), w, h, buffers, 1, nullptr));
         if (!options.quiet)
-            std::printf("rendered %dx%d at %d spp in %.2f s -> %s%s%s\n", w, h, options.samples, seconds,
-                        options.exrPath.c_str(), options.previewPath.empty() ? "" : ", ", options.previewPath.c_str());
+            std::printf("multiple scattering: %d iterations in %.2f s; rendered %dx%d at %d spp in %.2f s -> %s%s%s\n",
+                        options.iterations, bakeSeconds, w, h, options.samples, seconds, options.exrPath.c_str(),
+                        options.previewPath.empty() ? "" : ", ", options.previewPath.c_str());
         return 0;
     } catch (const Failure& f) {
         std::fprintf(stderr, "lightgraph demo: %s\n", f.message.c_str());

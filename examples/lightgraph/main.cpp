@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
     demoCommand->add_option("--resolution", demo.resolution, "Voxels across the cloud")
         ->check(CLI::Range(4, 1024))->capture_default_str();
     demoCommand->add_option("--threads", demo.threads, "Worker threads (0 = all)")->check(CLI::Range(0, 4096));
+    demoCommand->add_option("--iterations", demo.iterations, "LightGraph iterations (0: single scattering only)")
+        ->check(CLI::Range(0, 1000000))->capture_default_str();
+    demoCommand->add_option("--msg", demo.msgPath, "Also write the multiple-scattering grid to this .vdb");
     demoCommand->add_flag("-q,--quiet", demo.quiet, "No progress or summary");
 
     try {
