@@ -30,6 +30,7 @@ install: build
 
 bench: deps build
 	bench/render_vs_vdb_render.sh $(BUILD_DIR)
+	bench/multiple_scattering.sh $(BUILD_DIR)
 
 # The C test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on).
 test-asan: deps

@@ -1,3 +1,12 @@
 add_executable(bench_render bench_render.c)
 target_link_libraries(bench_render PRIVATE lightgraph)
 target_compile_options(bench_render PRIVATE ${LG_WARNINGS})
+
+add_executable(bench_multiple bench_multiple.c)
+target_link_libraries(bench_multiple PRIVATE lightgraph)
+target_compile_options(bench_multiple PRIVATE ${LG_WARNINGS})
+
+# Pure-C++ graph code compiled from source: Floyd-Warshall is not part of the library's API.
+add_executable(bench_paths bench_paths.cpp ${PROJECT_SOURCE_DIR}/lib/graph/shortest_paths.cpp)
+target_include_directories(bench_paths PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_compile_options(bench_paths PRIVATE ${LG_WARNINGS})

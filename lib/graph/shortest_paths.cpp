@@ -1,7 +1,6 @@
 #include "graph/shortest_paths.h"
 
 #include <algorithm>
-#include <functional>
 #include <numeric>
 
 namespace lg {
@@ -24,30 +23,93 @@ SparseGraph::SparseGraph(int vertexCount, const std::vector<GraphEdge>& edges) {
     }
 }
 
+namespace {
+
+// Min-heap on distance[] over vertex ids, 4 children per node.
+class IndexedHeap {
+public:
+    IndexedHeap(std::vector<int32_t>& heap, std::vector<int32_t>& slot, const std::vector<double>& key)
+        : heap_(heap), slot_(slot), key_(key) {
+        heap_.clear();
+    }
+    bool empty() const { return heap_.empty(); }
+    void pushOrDecrease(int32_t v) {
+        if (slot_[v] < 0) {
+            slot_[v] = int32_t(heap_.size());
+            heap_.push_back(v);
+        }
+        up(slot_[v]);
+    }
+    int32_t pop() {
+        const int32_t top = heap_[0];
+        slot_[top] = -1;
+        const int32_t last = heap_.back();
+        heap_.pop_back();
+        if (!heap_.empty()) {
+            heap_[0] = last;
+            slot_[last] = 0;
+            down(0);
+        }
+        return top;
+    }
+
+private:
+    void place(int32_t i, int32_t v) {
+        heap_[i] = v;
+        slot_[v] = i;
+    }
+    void up(int32_t i) {
+        const int32_t v = heap_[i];
+        while (i > 0) {
+            const int32_t parent = (i - 1) / 4;
+            if (!(key_[v] < key_[heap_[parent]])) break;
+            place(i, heap_[parent]);
+            i = parent;
+        }
+        place(i, v);
+    }
+    void down(int32_t i) {
+        const int32_t v = heap_[i], n = int32_t(heap_.size());
+        for (;;) {
+            const int32_t first = 4 * i + 1;
+            if (first >= n) break;
+            int32_t best = first;
+            for (int32_t c = first + 1; c < std::min(first + 4, n); ++c)
+                if (key_[heap_[c]] < key_[heap_[best]]) best = c;
+            if (!(key_[heap_[best]] < key_[v])) break;
+            place(i, heap_[best]);
+            i = best;
+        }
+        place(i, v);
+    }
+
+    std::vector<int32_t>& heap_;
+    std::vector<int32_t>& slot_;
+    const std::vector<double>& key_;
+};
+
+}  // namespace
+
 void shortestDepths(const SparseGraph& graph, int source, std::vector<float>& out, DijkstraScratch& scratch,
                     double maxDepth) {
     const int n = graph.vertexCount();
     std::vector<double>& dist = scratch.distance;
     dist.assign(size_t(n), std::numeric_limits<double>::infinity());
-    auto& heap = scratch.heap;  // min-heap of (distance, vertex) with lazy deletion
-    heap.clear();
-    const auto later = std::greater<std::pair<double, int32_t>>();
+    scratch.slot.assign(size_t(n), -1);
+    IndexedHeap heap(scratch.heap, scratch.slot, dist);
     dist[source] = 0;
-    heap.push_back({0.0, source});
-    const auto& nbr = graph.neighbours();
-    const auto& dep = graph.depths();
+    heap.pushOrDecrease(source);
+    const int32_t* nbr = graph.neighbours().data();
+    const float* dep = graph.depths().data();
     while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), later);
-        const auto [d, v] = heap.back();
-        heap.pop_back();
-        if (d > dist[v]) continue;  // stale entry
+        const int32_t v = heap.pop();
+        const double d = dist[v];
         for (int32_t k = graph.begin(v); k < graph.end(v); ++k) {
             const double nd = d + double(dep[k]);
             const int32_t w = nbr[k];
             if (nd < dist[w] && nd <= maxDepth) {
                 dist[w] = nd;
-                heap.push_back({nd, w});
-                std::push_heap(heap.begin(), heap.end(), later);
+                heap.pushOrDecrease(w);
             }
         }
     }

@@ -35,10 +35,11 @@ private:
 
 constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
-// Reusable per-thread buffers for Dijkstra.
+// Reusable per-thread buffers for Dijkstra: distances and an indexed 4-ary heap (a vertex's
+// slot in it, or -1) so that relaxations decrease keys in place instead of piling up entries.
 struct DijkstraScratch {
     std::vector<double> distance;
-    std::vector<std::pair<double, int32_t>> heap;
+    std::vector<int32_t> heap, slot;
 };
 
 // Least total depth from `source` to every vertex (kUnreachable when disconnected or farther
