@@ -110,5 +110,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/LightGraphConfigVersion.c
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/LightGraphConfig.cmake ${PROJECT_BINARY_DIR}/LightGraphConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/LightGraph)
+# Relocatable: the prefix is found from the .pc file's own location (cmake --install --prefix).
+file(RELATIVE_PATH LG_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(cmake/lightgraph.pc.in ${PROJECT_BINARY_DIR}/lightgraph.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/lightgraph.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
