@@ -3,26 +3,7 @@
  * graph retains per iteration. Prints a markdown table; also writes one graph as PLY for
  * bench_paths (Dijkstra against Floyd-Warshall).
  * Usage: bench_multiple DATA_DIR OUT_DIR */
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-
-#include "lightgraph.h"
-
-#define CHECK(call)                                                                               \
-    do {                                                                                          \
-        lg_status s_ = (call);                                                                    \
-        if (s_ != LG_OK) {                                                                        \
-            fprintf(stderr, "%s failed: %s: %s\n", #call, lg_status_string(s_), lg_last_error()); \
-            exit(1);                                                                              \
-        }                                                                                         \
-    } while (0)
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench_util.h"
 
 static lg_scene* make_scene(lg_context* ctx, lg_volume* volume, double density_scale) {
     lg_params* p;

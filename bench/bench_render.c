@@ -3,26 +3,7 @@
  * (density_scale = 1 / voxel size turns our per-world-length units into vdb_render's
  * per-voxel ones), primary step 1 voxel, shadow step 3 voxels, 1 sample per pixel.
  * It also writes the cloud to a VDB file for vdb_render. Prints the best of N runs. */
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-
-#include "lightgraph.h"
-
-#define CHECK(call)                                                                          \
-    do {                                                                                     \
-        lg_status s_ = (call);                                                               \
-        if (s_ != LG_OK) {                                                                   \
-            fprintf(stderr, "%s failed: %s: %s\n", #call, lg_status_string(s_), lg_last_error()); \
-            exit(1);                                                                         \
-        }                                                                                    \
-    } while (0)
-
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench_util.h"
 
 int main(int argc, char** argv) {
     const char* vdb_path = argc > 1 ? argv[1] : "cloud.vdb";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lg {
 
@@ -77,6 +78,14 @@ struct Rgb {
     float luminance() const { return 0.2126f * r + 0.7152f * g + 0.0722f * b; }
     bool isBlack() const { return r == 0 && g == 0 && b == 0; }
 };
+
+// The smallest positive component, or +infinity when none is positive.
+inline float minPositiveComponent(Rgb v) {
+    float m = std::numeric_limits<float>::infinity();
+    for (int c = 0; c < 3; ++c)
+        if (v[c] > 0) m = std::min(m, v[c]);
+    return m;
+}
 
 inline Rgb operator+(Rgb a, Rgb b) { return {a.r + b.r, a.g + b.g, a.b + b.b}; }
 inline Rgb operator-(Rgb a, Rgb b) { return {a.r - b.r, a.g - b.g, a.b - b.b}; }

@@ -224,9 +224,7 @@ struct IterationBuilder {
         it.adjacency = SparseGraph(int(it.points.size()), it.edges);
         it.components = connectedComponents(it.adjacency);
         // The most transmissive channel decides how far light can usefully travel.
-        float minExtinction = std::numeric_limits<float>::infinity();
-        for (int c = 0; c < 3; ++c)
-            if (shading.extinction[c] > 0) minExtinction = std::min(minExtinction, shading.extinction[c]);
+        const float minExtinction = minPositiveComponent(shading.extinction);
         it.maxDepth = settings.pathCutoff > 0 && std::isfinite(minExtinction)
                           ? -std::log(settings.pathCutoff) / minExtinction
                           : std::numeric_limits<double>::infinity();

@@ -40,13 +40,6 @@ uint64_t Msg::activeVoxels() const { return grid_->grid->activeVoxelCount(); }
 
 namespace {
 
-float minPositive(Rgb v) {
-    float m = std::numeric_limits<float>::infinity();
-    for (int c = 0; c < 3; ++c)
-        if (v[c] > 0) m = std::min(m, v[c]);
-    return m;
-}
-
 // Light arriving at graph vertices. One instance per thread.
 class VertexLighter {
 public:
@@ -54,7 +47,7 @@ public:
         : scene_(lights), shading_(lights.shading), graph_(graph), bake_(bake), map_(*lights.volume->grids().density),
           shadows_(*lights.volume,
                    {shading_.densityScale * shading_.shadowDensityScale * graph.scatterDensityScale, shading_.densityMax},
-                   graph.step * lights.volume->voxelSize(), minPositive(shading_.extinction), bake.cutoff),
+                   graph.step * lights.volume->voxelSize(), minPositiveComponent(shading_.extinction), bake.cutoff),
           density_(*lights.volume->grids().density) {
         if (lights.emits()) emission_ = std::make_unique<GridSampler>(*lights.volume->grids().emission);
     }

@@ -11,13 +11,6 @@ namespace lg {
 
 namespace {
 
-float minPositive(Rgb v) {
-    float m = std::numeric_limits<float>::infinity();
-    for (int c = 0; c < 3; ++c)
-        if (v[c] > 0) m = std::min(m, v[c]);
-    return m;
-}
-
 // A light with the index-space direction of its (constant) shadow rays precomputed.
 struct LightEntry {
     const Light* light;
@@ -52,7 +45,7 @@ struct Integrator::State {
                            : s.volume->grids().densitySpans.get()),
           density(*s.volume->grids().density),
           shadows(*s.volume, {s.shading.densityScale * s.shading.shadowDensityScale, s.shading.densityMax},
-                  rs.shadowStep * s.volume->voxelSize(), minPositive(s.shading.extinction), rs.cutoff) {
+                  rs.shadowStep * s.volume->voxelSize(), minPositiveComponent(s.shading.extinction), rs.cutoff) {
         const VolumeGrids& grids = s.volume->grids();
         needs.emission = n.emission && s.emits();
         if (needs.emission) {
