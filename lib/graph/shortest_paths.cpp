@@ -25,67 +25,62 @@ SparseGraph::SparseGraph(int vertexCount, const std::vector<GraphEdge>& edges) {
 
 namespace {
 
-// Min-heap on distance[] over vertex ids, 4 children per node.
+// Min-heap of (key, vertex) entries, 4 children per node.
 class IndexedHeap {
 public:
-    IndexedHeap(std::vector<int32_t>& heap, std::vector<int32_t>& slot, const std::vector<double>& key)
-        : heap_(heap), slot_(slot), key_(key) {
-        heap_.clear();
-    }
+    using Entry = DijkstraScratch::Entry;
+    IndexedHeap(std::vector<Entry>& heap, std::vector<int32_t>& slot) : heap_(heap), slot_(slot) { heap_.clear(); }
     bool empty() const { return heap_.empty(); }
-    void pushOrDecrease(int32_t v) {
-        if (slot_[v] < 0) {
-            slot_[v] = int32_t(heap_.size());
-            heap_.push_back(v);
+    // Inserts v with `key`, or lowers its key if it is already in the heap.
+    void pushOrDecrease(int32_t v, double key) {
+        int32_t i = slot_[v];
+        if (i < 0) {
+            i = int32_t(heap_.size());
+            heap_.push_back({key, v});
         }
-        up(slot_[v]);
+        up(i, {key, v});
     }
-    int32_t pop() {
-        const int32_t top = heap_[0];
-        slot_[top] = -1;
-        const int32_t last = heap_.back();
+    Entry pop() {
+        const Entry top = heap_[0];
+        slot_[top.vertex] = -1;
+        const Entry last = heap_.back();
         heap_.pop_back();
-        if (!heap_.empty()) {
-            heap_[0] = last;
-            slot_[last] = 0;
-            down(0);
-        }
+        if (!heap_.empty()) down(0, last);
         return top;
     }
 
 private:
-    void place(int32_t i, int32_t v) {
-        heap_[i] = v;
-        slot_[v] = i;
+    void place(int32_t i, const Entry& e) {
+        heap_[size_t(i)] = e;
+        slot_[e.vertex] = i;
     }
-    void up(int32_t i) {
-        const int32_t v = heap_[i];
+    void up(int32_t i, Entry e) {
         while (i > 0) {
             const int32_t parent = (i - 1) / 4;
-            if (!(key_[v] < key_[heap_[parent]])) break;
-            place(i, heap_[parent]);
+            if (!(e.key < heap_[size_t(parent)].key)) break;
+            place(i, heap_[size_t(parent)]);
             i = parent;
         }
-        place(i, v);
+        place(i, e);
     }
-    void down(int32_t i) {
-        const int32_t v = heap_[i], n = int32_t(heap_.size());
+    void down(int32_t i, Entry e) {
+        const int32_t n = int32_t(heap_.size());
         for (;;) {
             const int32_t first = 4 * i + 1;
             if (first >= n) break;
             int32_t best = first;
-            for (int32_t c = first + 1; c < std::min(first + 4, n); ++c)
-                if (key_[heap_[c]] < key_[heap_[best]]) best = c;
-            if (!(key_[heap_[best]] < key_[v])) break;
-            place(i, heap_[best]);
+            const int32_t last = std::min(first + 4, n);
+            for (int32_t c = first + 1; c < last; ++c)
+                if (heap_[size_t(c)].key < heap_[size_t(best)].key) best = c;
+            if (!(heap_[size_t(best)].key < e.key)) break;
+            place(i, heap_[size_t(best)]);
             i = best;
         }
-        place(i, v);
+        place(i, e);
     }
 
-    std::vector<int32_t>& heap_;
+    std::vector<Entry>& heap_;
     std::vector<int32_t>& slot_;
-    const std::vector<double>& key_;
 };
 
 }  // namespace
@@ -96,20 +91,19 @@ void shortestDepths(const SparseGraph& graph, int source, std::vector<float>& ou
     std::vector<double>& dist = scratch.distance;
     dist.assign(size_t(n), std::numeric_limits<double>::infinity());
     scratch.slot.assign(size_t(n), -1);
-    IndexedHeap heap(scratch.heap, scratch.slot, dist);
+    IndexedHeap heap(scratch.heap, scratch.slot);
     dist[source] = 0;
-    heap.pushOrDecrease(source);
+    heap.pushOrDecrease(source, 0.0);
     const int32_t* nbr = graph.neighbours().data();
     const float* dep = graph.depths().data();
     while (!heap.empty()) {
-        const int32_t v = heap.pop();
-        const double d = dist[v];
+        const auto [d, v] = heap.pop();
         for (int32_t k = graph.begin(v); k < graph.end(v); ++k) {
             const double nd = d + double(dep[k]);
             const int32_t w = nbr[k];
             if (nd < dist[w] && nd <= maxDepth) {
                 dist[w] = nd;
-                heap.pushOrDecrease(w);
+                heap.pushOrDecrease(w, nd);
             }
         }
     }

@@ -35,11 +35,17 @@ private:
 
 constexpr float kUnreachable = std::numeric_limits<float>::infinity();
 
-// Reusable per-thread buffers for Dijkstra: distances and an indexed 4-ary heap (a vertex's
-// slot in it, or -1) so that relaxations decrease keys in place instead of piling up entries.
+// Reusable per-thread buffers for Dijkstra: distances and an indexed 4-ary heap that keeps
+// each entry's key beside its vertex (no indirection when sifting) and each vertex's slot in it
+// (or -1), so that relaxations decrease keys in place instead of piling up entries.
 struct DijkstraScratch {
+    struct Entry {
+        double key;
+        int32_t vertex;
+    };
     std::vector<double> distance;
-    std::vector<int32_t> heap, slot;
+    std::vector<Entry> heap;
+    std::vector<int32_t> slot;
 };
 
 // Least total depth from `source` to every vertex (kUnreachable when disconnected or farther
