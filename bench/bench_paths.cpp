@@ -1,7 +1,12 @@
-// All-pairs least-occluded paths of one real graph (a PLY from bench_multiple): Dijkstra from
-// every vertex against the original's O(n^3) Floyd-Warshall, in the same run. Prints both
-// times and the speed-up. Usage: bench_paths GRAPH.ply
+// All-pairs least-occluded paths of one real graph (a PLY from bench_multiple), in one run:
+//  - ours: Dijkstra from every vertex on density depth, then RGB transmittances exp(-σ_t d);
+//  - the original's algorithm (SPEC §3.6): max-product Floyd-Warshall on an n x n RGB matrix
+//    of edge transmittances, per channel, skipping all-zero entries;
+//  - our min-plus Floyd-Warshall on depth (the tests' oracle: one channel, vectorisable).
+// Prints the times and the speed-ups. Usage: bench_paths GRAPH.ply
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -32,23 +37,61 @@ int main(int argc, char** argv) {
         return 1;
     }
     const lg::SparseGraph graph(vertices, edges);
+    const size_t n = size_t(vertices);
+    const double sigma[3] = {1.6, 1.6, 1.6};  // default extinction: absorption 0.1 + scattering 1.5
     using clock = std::chrono::steady_clock;
+
+    // Ours: Dijkstra + transmittances for every pair and channel.
     const auto t0 = clock::now();
     lg::DijkstraScratch scratch;
     std::vector<float> row;
-    double checksum = 0;
-    for (int s = 0; s < vertices; ++s) {
-        lg::shortestDepths(graph, s, row, scratch);
-        checksum += row[size_t(vertices - 1 - s)];
+    std::vector<float> ours(n * n * 3);
+    for (size_t s = 0; s < n; ++s) {
+        lg::shortestDepths(graph, int(s), row, scratch);
+        for (size_t t = 0; t < n; ++t)
+            for (int c = 0; c < 3; ++c) ours[(s * n + t) * 3 + c] = float(std::exp(-sigma[c] * double(row[t])));
     }
     const auto t1 = clock::now();
-    const std::vector<float> all = lg::floydWarshall(graph);
+
+    // The original: W_ij = edge transmittance, then W_ij = max(W_ij, W_ik W_kj) per channel.
+    std::vector<double> w(n * n * 3, 0.0);
+    for (const auto& e : edges)
+        for (int c = 0; c < 3; ++c)
+            w[(size_t(e.a) * n + size_t(e.b)) * 3 + c] = w[(size_t(e.b) * n + size_t(e.a)) * 3 + c] =
+                std::exp(-sigma[c] * double(e.depth));
+    const auto nonzero = [&](size_t i, size_t j) {
+        const double* v = &w[(i * n + j) * 3];
+        return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0;
+    };
+    for (size_t k = 0; k < n; ++k)
+        for (size_t i = 0; i < n; ++i) {
+            if (!nonzero(i, k)) continue;
+            for (size_t j = 0; j < n; ++j) {
+                if (!nonzero(k, j)) continue;
+                for (int c = 0; c < 3; ++c) {
+                    double& ij = w[(i * n + j) * 3 + c];
+                    ij = std::max(ij, w[(i * n + k) * 3 + c] * w[(k * n + j) * 3 + c]);
+                }
+            }
+        }
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) w[(i * n + i) * 3 + c] = 1;
     const auto t2 = clock::now();
+
+    const std::vector<float> oracle = lg::floydWarshall(graph);
+    const auto t3 = clock::now();
+
+    double worst = 0;  // the two transmittance matrices agree
+    for (size_t k = 0; k < n * n * 3; ++k) worst = std::max(worst, std::fabs(double(ours[k]) - w[k]));
     const double dijkstra = std::chrono::duration<double>(t1 - t0).count();
-    const double floyd = std::chrono::duration<double>(t2 - t1).count();
-    std::printf("graph: %d vertices, %d edges (checksum %.3f / %.3f)\n", vertices, edgeCount, checksum,
-                double(all[size_t(vertices) - 1]));
-    std::printf("all-pairs Dijkstra: %.4f s\nFloyd-Warshall:     %.4f s\nspeed-up:           %.1fx\n", dijkstra, floyd,
-                floyd / dijkstra);
+    const double original = std::chrono::duration<double>(t2 - t1).count();
+    const double minPlus = std::chrono::duration<double>(t3 - t2).count();
+    std::printf("graph: %d vertices, %d edges; largest transmittance difference %.2g (oracle[0][n-1] %.3f)\n",
+                vertices, edgeCount, worst, double(oracle[n - 1]));
+    std::printf("Dijkstra + RGB transmittances:          %.4f s\n", dijkstra);
+    std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than Dijkstra)\n", original,
+                original / dijkstra);
+    std::printf("min-plus Floyd-Warshall (test oracle):  %.4f s  (%.1fx slower than Dijkstra)\n", minPlus,
+                minPlus / dijkstra);
     return 0;
 }
