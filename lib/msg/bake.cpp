@@ -108,6 +108,7 @@ void diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<
     diffused.assign(n, Rgb());
     std::vector<float> depth;
     std::vector<Rgb> t(n);
+    const bool grey = extinction.r == extinction.g && extinction.g == extinction.b;  // one exp per pair
     for (size_t j = 0; j < n; ++j) {
         if (received[j].isBlack()) continue;
         it.depthsFrom(int(j), depth, scratch);
@@ -117,8 +118,9 @@ void diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<
                 t[i] = Rgb();
                 continue;
             }
-            t[i] = Rgb(std::exp(-extinction.r * depth[i]), std::exp(-extinction.g * depth[i]),
-                       std::exp(-extinction.b * depth[i]));
+            t[i] = grey ? Rgb(std::exp(-extinction.r * depth[i]))
+                        : Rgb(std::exp(-extinction.r * depth[i]), std::exp(-extinction.g * depth[i]),
+                              std::exp(-extinction.b * depth[i]));
             sum += t[i];
         }
         // sum >= 1 per channel: T_jj = 1.
