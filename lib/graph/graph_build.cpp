@@ -161,7 +161,8 @@ struct IterationBuilder {
         const Vec3 lo = volume.boundsMin(), hi = volume.boundsMax(), e = hi - lo;
         const double meanExtent = (e.x + e.y + e.z) / 3;
         const double spacing0 = meanExtent > 0 ? settings.initialSpacing * meanExtent : volume.voxelSize();
-        PointGrid occupied(lo - Vec3(1, 1, 1) * volume.voxelSize(), hi + Vec3(1, 1, 1) * volume.voxelSize(), spacing0);
+        const Vec3 margin = Vec3(1, 1, 1) * volume.voxelSize();
+        PointGrid occupied(lo - margin, hi + margin, spacing0);
         double q = spacing0 * spacing0, qLast = q;
         const int batch = settings.darts / settings.growthChecks;
         int spacingRejections = 0, accepted = 0;  // in the current batch
@@ -181,13 +182,17 @@ struct IterationBuilder {
                     q *= ratio >= 1 ? ratio : std::pow(ratio, binding);
                 }
                 spacingRejections = accepted = 0;
+                // Keep cells about one spacing wide so a collision check looks at few points.
+                const double spacing = std::sqrt(q);
+                if (spacing < 0.5 * occupied.cell() || spacing > 2 * occupied.cell()) {
+                    occupied = PointGrid(lo - margin, hi + margin, spacing);
+                    for (size_t i = 0; i < it.points.size(); ++i) occupied.insert(it.points[i], int32_t(i));
+                }
             }
             if (density.sample(index) < settings.dartDensity) continue;
             const openvdb::Vec3d w = densityGrid.transform().indexToWorld(index);
             const Vec3 p(w.x(), w.y(), w.z());
-            bool free = true;
-            occupied.near(p, std::sqrt(q), [&](int32_t i) { free = free && squaredDistance(p, it.points[i]) >= q; });
-            if (!free) {
+            if (occupied.any(p, std::sqrt(q), [&](int32_t i) { return squaredDistance(p, it.points[i]) < q; })) {
                 ++spacingRejections;
                 continue;
             }
