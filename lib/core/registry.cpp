@@ -85,7 +85,9 @@ std::vector<ParamSpec> buildRegistry() {
                    "Initial minimum spacing of points, as a fraction of the mean extent of the volume."),
         floatParam("graph", "dart_density", 0.001, 0, kBig, false,
                    "Raw grid density a candidate point needs to be accepted."),
-        intParam("graph", "darts", 20000, 100, 100000000, "Candidate points thrown per graph."),
+        intParam("graph", "darts_per_point", 27, 1, 100000,
+                 "Candidate points thrown per graph, per target point (the original threw 10^6 "
+                 "per graph into the bounding box; ours land inside active voxels)."),
         floatParam("graph", "growth_power", 0.17, 0, 1, true,
                    "Exponent of the expected point count schedule that adapts the spacing."),
         intParam("graph", "growth_checks", 100, 1, 100000, "Times the spacing adapts during throwing."),

@@ -27,7 +27,7 @@ struct GraphSettings {
     double connectionRadius = 1.7;  // x final minimum spacing
     double initialSpacing = 0.13;   // x mean extent of the active bounding box
     float dartDensity = 0.001f;     // raw density a candidate needs
-    int darts = 100000;             // candidates per iteration
+    int dartsPerPoint = 27;         // candidates per iteration = dartsPerPoint x points
     double growthPower = 0.17;
     int growthChecks = 100;
     double step = 3;                // edge and vertex-light shadow steps, in voxels

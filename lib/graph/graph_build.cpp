@@ -25,7 +25,7 @@ GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     s.connectionRadius = p.getFloat("connection_radius");
     s.initialSpacing = p.getFloat("initial_spacing");
     s.dartDensity = float(p.getFloat("dart_density"));
-    s.darts = int(p.getInt("darts"));
+    s.dartsPerPoint = int(p.getInt("darts_per_point"));
     s.growthPower = p.getFloat("growth_power");
     s.growthChecks = int(p.getInt("growth_checks"));
     s.step = p.getFloat("step");
@@ -33,9 +33,10 @@ GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     s.scatterDensityMin = float(p.getFloat("scatter_density_min"));
     s.pathCacheMegabytes = p.getInt("path_cache_mb");
     s.pathCutoff = p.getFloat("path_cutoff");
-    if (s.growthChecks > s.darts)
+    if (int64_t(s.growthChecks) > int64_t(s.dartsPerPoint) * s.points)
         fail(Status::InvalidArgument, "parameter 'growth_checks' (" + std::to_string(s.growthChecks) +
-                                          ") exceeds 'darts' (" + std::to_string(s.darts) + ")");
+                                          ") exceeds the darts thrown (darts_per_point x points = " +
+                                          std::to_string(int64_t(s.dartsPerPoint) * s.points) + ")");
     return s;
 }
 
@@ -164,12 +165,13 @@ struct IterationBuilder {
         const Vec3 margin = Vec3(1, 1, 1) * volume.voxelSize();
         PointGrid occupied(lo - margin, hi + margin, spacing0);
         double q = spacing0 * spacing0, qLast = q;
-        const int batch = settings.darts / settings.growthChecks;
+        const int darts = settings.dartsPerPoint * settings.points;
+        const int batch = darts / settings.growthChecks;
         int spacingRejections = 0, accepted = 0;  // in the current batch
-        for (int t = 0; t < settings.darts && int(it.points.size()) < settings.points; ++t) {
+        for (int t = 0; t < darts && int(it.points.size()) < settings.points; ++t) {
             const openvdb::Vec3d index = region.draw(rng);
             if ((t + 1) % batch == 0) {
-                const double expected = std::floor(settings.points * std::pow(double(t) / settings.darts, settings.growthPower));
+                const double expected = std::floor(settings.points * std::pow(double(t) / darts, settings.growthPower));
                 const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
                 // Shrink only as far as the spacing is what turned darts away (the share of
                 // spacing rejections among darts that passed the density test): when the

@@ -169,7 +169,7 @@ std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
     std::ostringstream out;
     out << "iterations=" << g.iterations << " graph_seed=" << g.seed << " points=" << g.points
         << " max_edges=" << g.maxEdges << " connection_radius=" << g.connectionRadius
-        << " initial_spacing=" << g.initialSpacing << " dart_density=" << g.dartDensity << " darts=" << g.darts
+        << " initial_spacing=" << g.initialSpacing << " dart_density=" << g.dartDensity << " darts_per_point=" << g.dartsPerPoint
         << " step=" << g.step << " scatter_density_scale=" << g.scatterDensityScale
         << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << b.gridFactor
         << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight

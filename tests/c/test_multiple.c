@@ -347,6 +347,7 @@ static void spacing_never_collapses(void** state) {
     s = scene_with(sparse, sun, NULL, 0);
     LG_CHECK(lg_params_set_int(p, "iterations", 1));
     LG_CHECK(lg_params_set_int(p, "points", 50));
+    LG_CHECK(lg_params_set_int(p, "darts_per_point", 400)); /* 1 dart in 250 passes the density */
     LG_CHECK(lg_graph_create(ctx, s, p, &g));
     LG_CHECK(lg_graph_iteration_stats(g, 0, &points, &edges, NULL, &spacing));
     assert_true(points > 10);
