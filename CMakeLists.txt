@@ -78,6 +78,11 @@ target_compile_definitions(lightgraph_objects PRIVATE LG_BUILDING_LIBRARY)
 set_target_properties(lightgraph_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(lightgraph_objects PUBLIC OpenVDB::openvdb TBB::tbb OpenImageIO::OpenImageIO PkgConfig::OCIO)
 
+# Debug information for the C boundary only, so that the ABI check (abidw/abidiff) sees the
+# types of every public function without the cost of debug info for the OpenVDB-heavy core.
+set_source_files_properties(lib/api/api_core.cpp lib/api/api_objects.cpp lib/api/api_msg.cpp
+  lib/api/api_render.cpp PROPERTIES COMPILE_OPTIONS "-g")
+
 add_library(lightgraph SHARED $<TARGET_OBJECTS:lightgraph_objects>)
 add_library(LightGraph::lightgraph ALIAS lightgraph)
 target_include_directories(lightgraph PUBLIC

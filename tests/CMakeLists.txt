@@ -14,3 +14,13 @@ set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures F
 
 add_subdirectory(c)
 add_subdirectory(internal)
+
+# The header compiles as C99 and as C++17, pedantic and warning-free.
+add_library(header_check OBJECT header/header_c99.c header/header_cxx17.cpp)
+target_include_directories(header_check PRIVATE ${PROJECT_SOURCE_DIR}/include)
+set_source_files_properties(header/header_c99.c PROPERTIES COMPILE_OPTIONS "-std=c99;-pedantic;-Wall;-Wextra;-Werror")
+set_source_files_properties(header/header_cxx17.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17;-pedantic;-Wall;-Wextra;-Werror")
+
+# The ABI guard: exports, SONAME and abidiff against abi/ (scripts/check-abi.sh).
+add_test(NAME abi_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-abi.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
