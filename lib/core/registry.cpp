@@ -122,7 +122,7 @@ std::vector<ParamSpec> buildRegistry() {
                     "distant: the direction in which light travels (normalised; not zero)."),
         float3Param("light", "position", {0, 0, 0}, -kBig, kBig, "point: position in world space."),
         float3Param("light", "color", {1, 1, 1}, 0, kBig, "Colour of the light (linear RGB)."),
-        floatParam("light", "intensity", 1.0, 0, kBig, false,
+        floatParam("light", "intensity", 1.0, 0, 1e30, false,
                    "distant: irradiance; point: radiant intensity (W/sr); environment: radiance "
                    "scale of the map."),
         stringParam("light", "map", "",

@@ -237,7 +237,13 @@ std::shared_ptr<const Volume> createDenseVolume(const float* density, const floa
                                                 int nx, int ny, int nz, double voxelSize,
                                                 Vec3 origin, std::string description) {
     initializeOpenVdb();
-    auto xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    openvdb::math::Transform::Ptr xform;
+    try {
+        xform = openvdb::math::Transform::createLinearTransform(voxelSize);
+    } catch (const openvdb::ArithmeticError&) {
+        fail(Status::InvalidArgument, "voxel size " + std::to_string(voxelSize) +
+                                          " is too small for OpenVDB's transforms (use larger world units)");
+    }
     xform->postTranslate(openvdb::Vec3d(origin.x, origin.y, origin.z));
     auto densityGrid = gridFromDense(density, nx, ny, nz, xform, "density");
     densityGrid->setName("density");

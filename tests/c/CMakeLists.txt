@@ -24,3 +24,4 @@ set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};OCIO=")
 lg_c_test(test_multiple)
 set_tests_properties(test_multiple PROPERTIES FIXTURES_SETUP cloud_graph)
+lg_c_test(test_extremes)
