@@ -24,3 +24,9 @@ set_source_files_properties(header/header_cxx17.cpp PROPERTIES COMPILE_OPTIONS "
 # The ABI guard: exports, SONAME and abidiff against abi/ (scripts/check-abi.sh).
 add_test(NAME abi_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-abi.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
+
+# The command line, driven from pytest in the project's venv (scripts/install-deps.sh makes it).
+set(LG_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
+add_test(NAME test_cli COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900
+  ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA}")

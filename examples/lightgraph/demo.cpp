@@ -1,82 +1,47 @@
 #include "demo.h"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <vector>
 
-#include "lightgraph.h"
-
-namespace {
-
-// Thrown by check() with the library's message; caught once in runDemo.
-struct Failure {
-    std::string message;
-};
-
-void check(lg_status status) {
-    if (status != LG_OK) throw Failure{std::string(lg_status_string(status)) + ": " + lg_last_error()};
-}
-
-// Owning wrappers so every exit path releases its handles.
-struct Params {
-    lg_params* p = nullptr;
-    Params() { check(lg_params_create(&p)); }
-    ~Params() { lg_params_destroy(p); }
-    Params& f(const char* name, double v) { check(lg_params_set_float(p, name, v)); return *this; }
-    Params& i(const char* name, int64_t v) { check(lg_params_set_int(p, name, v)); return *this; }
-    Params& f3(const char* name, double x, double y, double z) { check(lg_params_set_float3(p, name, x, y, z)); return *this; }
-};
-
-template <typename T, lg_status (*Release)(T*)>
-struct Handle {
-    T* h = nullptr;
-    ~Handle() { Release(h); }
-};
-
-int32_t printProgress(void* user, const char* stage, double fraction) {
-    if (!*static_cast<bool*>(user)) std::fprintf(stderr, "\r%s %3.0f%%%s", stage, fraction * 100, fraction >= 1 ? "\n" : "");
-    return 0;
-}
-
-}  // namespace
+#include "cli_support.h"
+#include "progress.h"
 
 int runDemo(const DemoOptions& options) {
     try {
-        Handle<lg_context, lg_context_release> ctx;
-        check(lg_context_create(&ctx.h));
-        check(lg_context_set_threads(ctx.h, options.threads));
-        bool quiet = options.quiet;
-        if (isatty(STDERR_FILENO)) check(lg_context_set_progress_callback(ctx.h, printProgress, &quiet));
+        Context ctx;
+        check(lg_context_create(ctx.out()));
+        check(lg_context_set_threads(ctx.get(), options.threads));
+        ProgressPrinter progress(options.quiet);
+        progress.attach(ctx.get());
 
-        Handle<lg_volume, lg_volume_release> cloud;
-        check(lg_volume_create_procedural(ctx.h, "cloud", Params().i("resolution", options.resolution).p, &cloud.h));
+        Volume cloud;
+        check(lg_volume_create_procedural(ctx.get(), "cloud", Params().i("resolution", options.resolution).get(), cloud.out()));
 
-        Handle<lg_light, lg_light_release> sun, sky;
-        check(lg_light_create(ctx.h, "distant",
-                              Params().f3("direction", 0.6, -0.55, -0.45).f3("color", 1.0, 0.9, 0.78).f("intensity", 7.0).p,
-                              &sun.h));
-        check(lg_light_create(ctx.h, "environment",
-                              Params().f3("color", 0.35, 0.5, 0.8).f("intensity", 0.35).p, &sky.h));
-        lg_light* lights[] = {sun.h, sky.h};
+        Light sun, sky;
+        check(lg_light_create(ctx.get(), "distant",
+                              Params().f3("direction", 0.6, -0.55, -0.45).f3("color", 1.0, 0.9, 0.78).f("intensity", 7.0).get(),
+                              sun.out()));
+        check(lg_light_create(ctx.get(), "environment",
+                              Params().f3("color", 0.35, 0.5, 0.8).f("intensity", 0.35).get(), sky.out()));
+        lg_light* lights[] = {sun.get(), sky.get()};
 
-        Handle<lg_scene, lg_scene_release> scene;
-        check(lg_scene_create(ctx.h, cloud.h, lights, 2, Params().f("density_scale", 8.0).p, &scene.h));
-        Handle<lg_camera, lg_camera_release> camera;
-        check(lg_camera_create(ctx.h, Params().f3("position", 0.0, 0.35, 4.6).f3("look_at", 0.0, 0.0, 0.0).f("fov", 40).p,
-                               &camera.h));
+        Scene scene;
+        check(lg_scene_create(ctx.get(), cloud.get(), lights, 2, Params().f("density_scale", 8.0).get(), scene.out()));
+        Camera camera;
+        check(lg_camera_create(ctx.get(), Params().f3("position", 0.0, 0.35, 4.6).f3("look_at", 0.0, 0.0, 0.0).f("fov", 40).get(),
+                               camera.out()));
 
         // Multiple scattering: graphs through the cloud, light diffused along them, baked into a
         // coarse grid the renderer reads as an in-scattering source.
-        Handle<lg_graph, lg_graph_release> graph;
-        Handle<lg_msg, lg_msg_release> msg;
+        Graph graph;
+        Msg msg;
         const auto bakeStart = std::chrono::steady_clock::now();
         if (options.iterations > 0) {
-            check(lg_graph_create(ctx.h, scene.h, Params().i("iterations", options.iterations).p, &graph.h));
-            check(lg_msg_bake(ctx.h, graph.h, nullptr, nullptr, &msg.h));
-            if (!options.msgPath.empty()) check(lg_msg_write(msg.h, options.msgPath.c_str()));
+            check(lg_graph_create(ctx.get(), scene.get(), Params().i("iterations", options.iterations).get(), graph.out()));
+            check(lg_msg_bake(ctx.get(), graph.get(), nullptr, nullptr, msg.out()));
+            if (!options.msgPath.empty()) check(lg_msg_write(msg.get(), options.msgPath.c_str()));
         }
         const double bakeSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
 
@@ -90,12 +55,12 @@ int runDemo(const DemoOptions& options) {
             {LG_AOV_EMISSION, 0, emission.data(), 3, 3 * int64_t(w)},
         };
         const auto start = std::chrono::steady_clock::now();
-        check(lg_render_tile(ctx.h, scene.h, camera.h, msg.h, Params().i("samples", options.samples).p, w, h, 0, 0,
+        check(lg_render_tile(ctx.get(), scene.get(), camera.get(), msg.get(), Params().i("samples", options.samples).get(), w, h, 0, 0,
                              w, h, buffers, 4));
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        check(lg_image_write(ctx.h, options.exrPath.c_str(), w, h, buffers, 4, nullptr));
+        check(lg_image_write(ctx.get(), options.exrPath.c_str(), w, h, buffers, 4, nullptr));
         if (!options.previewPath.empty())
-            check(lg_image_write(ctx.h, options.previewPath.c_str(), w, h, buffers, 1, nullptr));
+            check(lg_image_write(ctx.get(), options.previewPath.c_str(), w, h, buffers, 1, nullptr));
         if (!options.quiet)
             std::printf("multiple scattering: %d iterations in %.2f s; rendered %dx%d at %d spp in %.2f s -> %s%s%s\n",
                         options.iterations, bakeSeconds, w, h, options.samples, seconds, options.exrPath.c_str(),

@@ -1,7 +1,11 @@
-// `lightgraph`: the command-line renderer. This version has the `demo` command; the scene-file
-// commands (render, bake, info, params) build on the same public C API.
+// `lightgraph`: the command-line renderer, on the public C API only.
+//   lightgraph render SCENE.json [-o out.exr] [--preview out.png] [--set key=value ...]
+//   lightgraph bake SCENE.json -o ms.vdb      lightgraph info FILE.vdb
+//   lightgraph params [--scope S] [--format text|markdown]      lightgraph demo
+// Exit codes: 0 ok, 1 runtime error, 2 usage or input error.
 #include <CLI/CLI.hpp>
 
+#include "commands.h"
 #include "demo.h"
 #include "lightgraph.h"
 
@@ -9,6 +13,36 @@ int main(int argc, char** argv) {
     CLI::App app{"lightgraph — volume rendering with LightGraph multiple scattering"};
     app.require_subcommand(1);
     app.set_version_flag("--version", lg_version_string());
+    CommonOptions common;
+    const auto addCommon = [&](CLI::App* command) {
+        command->add_flag("-q,--quiet", common.quiet, "No progress or summary");
+        command->add_flag("-v,--verbose", common.verbose, "Per-stage timing summary");
+        command->add_option("--threads", common.threads, "Worker threads (0 = all)")->check(CLI::Range(0, 4096));
+    };
+
+    RenderOptions render;
+    CLI::App* renderCommand = app.add_subcommand("render", "Render a JSON scene (docs/scene-format.md) to EXR");
+    renderCommand->add_option("scene", render.scenePath, "Scene file (.json)")->required();
+    renderCommand->add_option("-o,--output", render.exrPath, "EXR with all AOVs (default: the scene's, else SCENE.exr)");
+    renderCommand->add_option("--preview", render.previewPath, "Colour-managed preview (PNG/JPEG)");
+    renderCommand->add_option("--set", render.overrides, "Override a scene value: KEY=VALUE, e.g. render.samples=16");
+    addCommon(renderCommand);
+
+    RenderOptions bake;
+    CLI::App* bakeCommand = app.add_subcommand("bake", "Bake a scene's multiple-scattering grid to a .vdb");
+    bakeCommand->add_option("scene", bake.scenePath, "Scene file (.json)")->required();
+    bakeCommand->add_option("-o,--output", bake.exrPath, "Multiple-scattering grid (.vdb)")->required();
+    bakeCommand->add_option("--set", bake.overrides, "Override a scene value: KEY=VALUE");
+    addCommon(bakeCommand);
+
+    std::string infoPath;
+    CLI::App* infoCommand = app.add_subcommand("info", "List the grids of a .vdb file");
+    infoCommand->add_option("file", infoPath, "OpenVDB file")->required();
+
+    std::string scope, format = "text";
+    CLI::App* paramsCommand = app.add_subcommand("params", "Every parameter: type, default, range, description");
+    paramsCommand->add_option("--scope", scope, "Only this scope (volume, shading, light, camera, render, graph, msg, image)");
+    paramsCommand->add_option("--format", format, "text or markdown")->check(CLI::IsMember({"text", "markdown"}));
 
     DemoOptions demo;
     CLI::App* demoCommand = app.add_subcommand("demo", "Render the built-in procedural cloud (no file needed)");
@@ -32,6 +66,10 @@ int main(int argc, char** argv) {
         const int code = app.exit(e);
         return code == 0 ? 0 : 2;  // usage errors exit with 2
     }
+    if (*renderCommand) return runRender(render, common);
+    if (*bakeCommand) return runBake(bake, common);
+    if (*infoCommand) return runInfo(infoPath, common);
+    if (*paramsCommand) return runParams(scope, format);
     if (*demoCommand) return runDemo(demo);
     return 2;
 }

@@ -1,0 +1,222 @@
+#include "commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <vector>
+
+#include "cli_support.h"
+#include "progress.h"
+#include "scene_file.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+std::string directoryOf(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? "" : path.substr(0, slash);
+}
+
+// scene.json -> scene.exr in the working directory.
+std::string defaultExr(const std::string& scenePath) {
+    std::string name = scenePath.substr(scenePath.find_last_of('/') + 1);
+    const size_t dot = name.find_last_of('.');
+    return (dot == std::string::npos ? name : name.substr(0, dot)) + ".exr";
+}
+
+struct Loaded {
+    Context context;
+    SceneSetup setup;
+};
+
+Loaded load(const RenderOptions& options, const CommonOptions& common, ProgressPrinter& progress) {
+    Loaded l;
+    check(lg_context_create(l.context.out()));
+    check(lg_context_set_threads(l.context.get(), common.threads));
+    progress.attach(l.context.get());
+    nlohmann::json scene = readSceneFile(options.scenePath);
+    applyOverrides(scene, options.overrides);
+    l.setup = buildScene(l.context.get(), scene, options.scenePath, directoryOf(options.scenePath));
+    return l;
+}
+
+// The multiple-scattering grid: read from the cache when it exists, else baked (and cached).
+Msg multipleScattering(Loaded& l, const CommonOptions& common) {
+    Msg msg;
+    SceneSetup& s = l.setup;
+    if (!s.msgCache.empty() && !s.rebake && std::ifstream(s.msgCache)) {
+        check(lg_msg_read(l.context.get(), s.scene.get(), s.msgCache.c_str(), msg.out()), "multiple_scattering.cache");
+        if (common.verbose) std::printf("multiple scattering: read %s\n", s.msgCache.c_str());
+        return msg;
+    }
+    const auto start = Clock::now();
+    Graph graph;
+    check(lg_graph_create(l.context.get(), s.scene.get(), s.graph->get(), graph.out()), "multiple_scattering.graph");
+    const double graphSeconds = secondsSince(start);
+    check(lg_msg_bake(l.context.get(), graph.get(), nullptr, s.bake->get(), msg.out()), "multiple_scattering.bake");
+    if (!s.msgCache.empty()) check(lg_msg_write(msg.get(), s.msgCache.c_str()), "multiple_scattering.cache");
+    if (common.verbose) {
+        double points, edges, paths, lighting, diffusion, raster;
+        lg_graph_stage_seconds(graph.get(), "points", &points);
+        lg_graph_stage_seconds(graph.get(), "edges", &edges);
+        lg_graph_stage_seconds(graph.get(), "paths", &paths);
+        lg_msg_stage_seconds(msg.get(), "lighting", &lighting);
+        lg_msg_stage_seconds(msg.get(), "diffusion", &diffusion);
+        lg_msg_stage_seconds(msg.get(), "rasterization", &raster);
+        std::printf("create-graph %.2f s (CPU: points %.2f, edges %.2f, paths %.2f)\n", graphSeconds, points, edges, paths);
+        std::printf("bake-MSG     %.2f s (CPU: lighting %.2f, diffusion %.2f; rasterization %.2f)\n",
+                    secondsSince(start) - graphSeconds, lighting, diffusion, raster);
+    }
+    return msg;
+}
+
+int report(const Failure& f, const char* command) {
+    std::fprintf(stderr, "lightgraph %s: %s\n", command, f.message.c_str());
+    return exitCodeFor(f.status);
+}
+
+}  // namespace
+
+int exitCodeFor(int status) { return status == LG_ERROR_INVALID_ARGUMENT ? 2 : 1; }
+
+int runRender(const RenderOptions& options, const CommonOptions& common) {
+    try {
+        ProgressPrinter progress(common.quiet);
+        const auto start = Clock::now();
+        Loaded l = load(options, common, progress);
+        SceneSetup& s = l.setup;
+        const std::string exr = !options.exrPath.empty() ? options.exrPath
+                                : !s.exrPath.empty()     ? s.exrPath
+                                                         : defaultExr(options.scenePath);
+        const std::string preview = !options.previewPath.empty() ? options.previewPath : s.previewPath;
+        const double loadSeconds = secondsSince(start);
+        Msg msg;
+        if (s.multipleScattering) msg = multipleScattering(l, common);
+
+        const int w = s.width, h = s.height;
+        std::vector<float> beauty(size_t(w) * h * 4), single(size_t(w) * h * 3), multiple(single.size()),
+            emission(single.size());
+        const lg_aov_buffer buffers[] = {
+            {LG_AOV_BEAUTY, 0, beauty.data(), 4, 4 * int64_t(w)},
+            {LG_AOV_SINGLE, 0, single.data(), 3, 3 * int64_t(w)},
+            {LG_AOV_MULTIPLE, 0, multiple.data(), 3, 3 * int64_t(w)},
+            {LG_AOV_EMISSION, 0, emission.data(), 3, 3 * int64_t(w)},
+        };
+        const auto renderStart = Clock::now();
+        check(lg_render_tile(l.context.get(), s.scene.get(), s.camera.get(), msg.get(), s.render->get(), w, h, 0, 0, w,
+                             h, buffers, 4),
+              "render");
+        const double renderSeconds = secondsSince(renderStart);
+        check(lg_image_write(l.context.get(), exr.c_str(), w, h, buffers, 4, s.image->get()), "output");
+        if (!preview.empty()) check(lg_image_write(l.context.get(), preview.c_str(), w, h, buffers, 1, s.image->get()), "output");
+        if (common.verbose) std::printf("load %.2f s, render %.2f s (%dx%d)\n", loadSeconds, renderSeconds, w, h);
+        if (!common.quiet)
+            std::printf("wrote %s%s%s\n", exr.c_str(), preview.empty() ? "" : ", ", preview.c_str());
+        return 0;
+    } catch (const Failure& f) {
+        return report(f, "render");
+    }
+}
+
+int runBake(const RenderOptions& options, const CommonOptions& common) {
+    try {
+        ProgressPrinter progress(common.quiet);
+        Loaded l = load(options, common, progress);
+        l.setup.msgCache = options.exrPath;  // -o: where the grid goes
+        l.setup.rebake = true;
+        Msg msg = multipleScattering(l, common);
+        double voxel = 0;
+        uint64_t active = 0;
+        lg_msg_info(msg.get(), &voxel, &active);
+        if (!common.quiet)
+            std::printf("wrote %s (%llu active voxels of %g)\n", options.exrPath.c_str(), (unsigned long long)active, voxel);
+        return 0;
+    } catch (const Failure& f) {
+        return report(f, "bake");
+    }
+}
+
+int runInfo(const std::string& path, const CommonOptions&) {
+    try {
+        Context context;
+        check(lg_context_create(context.out()));
+        lg_vdb_info* info = nullptr;
+        check(lg_vdb_inspect(context.get(), path.c_str(), &info));
+        size_t count = 0;
+        lg_vdb_info_grid_count(info, &count);
+        std::printf("%s: %zu grid%s\n", path.c_str(), count, count == 1 ? "" : "s");
+        for (size_t i = 0; i < count; ++i) {
+            const char *name, *type;
+            uint64_t voxels;
+            double h, lo[3], hi[3], vmin, vmax;
+            lg_vdb_info_grid(info, i, &name, &type, &voxels, &h, lo, hi, &vmin, &vmax);
+            std::printf("  %-12s %-7s %10llu active voxels, voxel %g, bounds [%g %g %g] .. [%g %g %g]", name, type,
+                        (unsigned long long)voxels, h, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+            if (std::string(type) == "float" && voxels > 0) std::printf(", values %g .. %g", vmin, vmax);
+            std::printf("\n");
+        }
+        lg_vdb_info_release(info);
+        return 0;
+    } catch (const Failure& f) {
+        return report(f, "info");
+    }
+}
+
+namespace {
+
+std::string describeNumber(lg_param_type type, const double v[3]) {
+    char text[128];
+    if (type == LG_PARAM_INT) std::snprintf(text, sizeof text, "%lld", (long long)v[0]);
+    else if (type == LG_PARAM_FLOAT) std::snprintf(text, sizeof text, "%g", v[0]);
+    else std::snprintf(text, sizeof text, "%g, %g, %g", v[0], v[1], v[2]);
+    return text;
+}
+
+const char* typeName(lg_param_type type) {
+    switch (type) {
+        case LG_PARAM_INT: return "int";
+        case LG_PARAM_FLOAT: return "float";
+        case LG_PARAM_FLOAT3: return "float3";
+        default: return "string";
+    }
+}
+
+}  // namespace
+
+int runParams(const std::string& scope, const std::string& format) {
+    size_t count = 0;
+    lg_param_count(&count);
+    bool any = false;
+    if (format == "markdown")
+        std::printf("# Parameters\n\nGenerated by `lightgraph params --format markdown` from the library's registry.\n");
+    std::string lastScope;
+    for (size_t i = 0; i < count; ++i) {
+        const char *s, *name, *doc, *defString;
+        lg_param_type type;
+        double lo, hi, def[3];
+        lg_param_describe(i, &s, &name, &type, &doc);
+        if (!scope.empty() && scope != s) continue;
+        any = true;
+        lg_param_bounds(i, &lo, &hi);
+        lg_param_default(i, def, &defString);
+        const std::string defaultText = type == LG_PARAM_STRING ? "\"" + std::string(defString) + "\"" : describeNumber(type, def);
+        char range[96] = "";
+        if (type != LG_PARAM_STRING) std::snprintf(range, sizeof range, "%g .. %g", lo, hi);
+        if (format == "markdown") {
+            if (lastScope != s) std::printf("\n## %s\n\n| name | type | default | range | description |\n|---|---|---|---|---|\n", s);
+            std::printf("| `%s` | %s | %s | %s | %s |\n", name, typeName(type), defaultText.c_str(), range, doc);
+        } else {
+            std::printf("%-10s %-26s %-6s default %-24s %s%s\n    %s\n", s, name, typeName(type), defaultText.c_str(),
+                        range[0] ? "range " : "", range, doc);
+        }
+        lastScope = s;
+    }
+    if (!any) {
+        std::fprintf(stderr, "lightgraph params: no parameters in scope '%s'\n", scope.c_str());
+        return 2;
+    }
+    return 0;
+}

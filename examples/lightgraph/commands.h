@@ -1,0 +1,24 @@
+// The `lightgraph` subcommands other than demo. Each returns the process exit code:
+// 0 ok, 1 runtime error, 2 usage or input error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+struct CommonOptions {
+    bool quiet = false, verbose = false;
+    int threads = 0;
+};
+
+struct RenderOptions {
+    std::string scenePath, exrPath, previewPath;
+    std::vector<std::string> overrides;
+};
+
+int runRender(const RenderOptions& options, const CommonOptions& common);
+int runBake(const RenderOptions& options, const CommonOptions& common);
+int runInfo(const std::string& path, const CommonOptions& common);
+int runParams(const std::string& scope, const std::string& format);
+
+// Exit code for a failure status: 2 for bad input, 1 for anything else.
+int exitCodeFor(int status);

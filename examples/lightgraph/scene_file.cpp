@@ -1,0 +1,259 @@
+#include "scene_file.h"
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void bad(const std::string& where, const std::string& path, const std::string& why) {
+    throw Failure{where + ": " + (path.empty() ? "" : path + ": ") + why, LG_ERROR_INVALID_ARGUMENT};
+}
+
+// The registry, as scope -> name -> type.
+const std::map<std::string, std::map<std::string, lg_param_type>>& registry() {
+    static const auto table = [] {
+        std::map<std::string, std::map<std::string, lg_param_type>> t;
+        size_t count = 0;
+        lg_param_count(&count);
+        for (size_t i = 0; i < count; ++i) {
+            const char *scope, *name;
+            lg_param_type type;
+            lg_param_describe(i, &scope, &name, &type, nullptr);
+            t[scope][name] = type;
+        }
+        return t;
+    }();
+    return table;
+}
+
+std::string ownersOf(const std::string& name) {
+    std::string owners;
+    for (const auto& [scope, names] : registry())
+        if (names.count(name)) owners += (owners.empty() ? "" : ", ") + scope;
+    return owners;
+}
+
+// Sets one JSON value as parameter `name` of `scope`, checking its JSON type against the registry.
+void setParam(Params& params, const std::string& scope, const std::string& name, const json& value,
+              const std::string& where, const std::string& path) {
+    const auto& names = registry().at(scope);
+    const auto it = names.find(name);
+    if (it == names.end()) {
+        const std::string owners = ownersOf(name);
+        if (!owners.empty()) bad(where, path, "'" + name + "' is not a " + scope + " parameter (it is a " + owners + " one)");
+        // Unknown everywhere: let the library say so, with its suggestion.
+        Params probe;
+        lg_params_set_float(probe.get(), name.c_str(), 0);
+        bad(where, path, lg_last_error());
+    }
+    const auto expect = [&](bool ok, const char* what) {
+        if (!ok) bad(where, path, "expected " + std::string(what) + ", got " + value.dump());
+    };
+    lg_status status = LG_OK;
+    switch (it->second) {
+        case LG_PARAM_INT:
+            expect(value.is_number_integer() || (value.is_number_float() && value.get<double>() == double(int64_t(value.get<double>()))),
+                   "an integer");
+            status = lg_params_set_int(params.get(), name.c_str(), value.get<int64_t>());
+            break;
+        case LG_PARAM_FLOAT:
+            expect(value.is_number(), "a number");
+            status = lg_params_set_float(params.get(), name.c_str(), value.get<double>());
+            break;
+        case LG_PARAM_FLOAT3:
+            if (value.is_number()) {  // one number for all three components
+                status = lg_params_set_float3(params.get(), name.c_str(), value.get<double>(), value.get<double>(),
+                                              value.get<double>());
+                break;
+            }
+            expect(value.is_array() && value.size() == 3 && value[0].is_number() && value[1].is_number() &&
+                       value[2].is_number(),
+                   "a number or an array of three numbers");
+            status = lg_params_set_float3(params.get(), name.c_str(), value[0].get<double>(), value[1].get<double>(),
+                                          value[2].get<double>());
+            break;
+        default:
+            expect(value.is_string(), "a string");
+            status = lg_params_set_string(params.get(), name.c_str(), value.get<std::string>().c_str());
+    }
+    if (status != LG_OK) bad(where, path, lg_last_error());
+}
+
+void requireObject(const json& value, const std::string& where, const std::string& path) {
+    if (!value.is_object()) bad(where, path, "expected an object, got " + value.dump());
+}
+
+// Fills `params` with every key of `object` except `structural` ones, for `scope`.
+std::unique_ptr<Params> paramsOf(const json& object, const std::string& scope, const std::set<std::string>& structural,
+                                 const std::string& where, const std::string& path) {
+    auto params = std::make_unique<Params>();
+    if (object.is_null()) return params;
+    requireObject(object, where, path);
+    for (const auto& [key, value] : object.items())
+        if (!structural.count(key)) setParam(*params, scope, key, value, where, path + "." + key);
+    return params;
+}
+
+std::string resolve(const std::string& baseDir, const std::string& path) {
+    if (path.empty() || path[0] == '/' || baseDir.empty()) return path;
+    return baseDir + "/" + path;
+}
+
+std::string stringAt(const json& object, const char* key, const std::string& where, const std::string& path) {
+    const json& v = object.at(key);
+    if (!v.is_string()) bad(where, path + "." + key, "expected a string, got " + v.dump());
+    return v.get<std::string>();
+}
+
+const std::set<std::string> kSections = {"description", "volume", "shading", "lights", "camera",
+                                         "render", "multiple_scattering", "output"};
+
+}  // namespace
+
+json readSceneFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Failure{"cannot read scene file '" + path + "'", LG_ERROR_IO};
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string text = buffer.str();
+    try {
+        return json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::parse_error& e) {
+        // Turn the byte offset into a line and column (1-based).
+        size_t line = 1, column = 1;
+        for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
+        }
+        std::string why = e.what();
+        const size_t colon = why.find("parse error");
+        if (colon != std::string::npos) why = why.substr(colon);
+        throw Failure{path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + why,
+                      LG_ERROR_INVALID_ARGUMENT};
+    }
+}
+
+void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
+    for (const std::string& o : overrides) {
+        const size_t eq = o.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw Failure{"--set '" + o + "': expected KEY=VALUE, e.g. shading.density_scale=2", LG_ERROR_INVALID_ARGUMENT};
+        const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
+        json value = json::parse(text, nullptr, false);
+        if (value.is_discarded()) value = text;  // not JSON: a plain string
+        std::string pointer;
+        std::istringstream parts(key);
+        std::string part;
+        while (std::getline(parts, part, '.')) pointer += "/" + part;
+        try {
+            scene[json::json_pointer(pointer)] = value;
+        } catch (const json::exception& e) {
+            throw Failure{"--set '" + o + "': " + e.what(), LG_ERROR_INVALID_ARGUMENT};
+        }
+    }
+}
+
+SceneSetup buildScene(lg_context* context, const json& scene, const std::string& where, const std::string& baseDir) {
+    requireObject(scene, where, "");
+    for (const auto& [key, value] : scene.items())
+        if (!kSections.count(key)) {
+            std::string all;
+            for (const auto& s : kSections) all += (all.empty() ? "" : ", ") + s;
+            bad(where, key, "unknown section (sections: " + all + ")");
+        }
+    SceneSetup setup;
+
+    // volume: a file or a procedural volume.
+    if (!scene.contains("volume")) bad(where, "volume", "missing (give \"file\" or \"procedural\")");
+    const json& volume = scene["volume"];
+    requireObject(volume, where, "volume");
+    if (volume.contains("file") == volume.contains("procedural"))
+        bad(where, "volume", "give exactly one of \"file\" and \"procedural\"");
+    if (volume.contains("file")) {
+        const auto params = paramsOf(volume, "volume", {"file"}, where, "volume");
+        const std::string file = resolve(baseDir, stringAt(volume, "file", where, "volume"));
+        check(lg_volume_open(context, file.c_str(), params->get(), setup.volume.out()), where + ": volume.file");
+    } else {
+        const auto params = paramsOf(volume, "procedural", {"procedural"}, where, "volume");
+        const std::string kind = stringAt(volume, "procedural", where, "volume");
+        check(lg_volume_create_procedural(context, kind.c_str(), params->get(), setup.volume.out()),
+              where + ": volume.procedural");
+    }
+
+    // lights
+    std::vector<lg_light*> lightHandles;
+    if (scene.contains("lights")) {
+        const json& lights = scene["lights"];
+        if (!lights.is_array()) bad(where, "lights", "expected an array of lights");
+        for (size_t i = 0; i < lights.size(); ++i) {
+            const std::string path = "lights[" + std::to_string(i) + "]";
+            requireObject(lights[i], where, path);
+            if (!lights[i].contains("type")) bad(where, path, "missing \"type\" (distant, point or environment)");
+            const std::string type = stringAt(lights[i], "type", where, path);
+            json light = lights[i];
+            if (light.contains("map") && light["map"].is_string())
+                light["map"] = resolve(baseDir, light["map"].get<std::string>());
+            const auto params = paramsOf(light, "light", {"type"}, where, path);
+            Light handle;
+            check(lg_light_create(context, type.c_str(), params->get(), handle.out()), where + ": " + path);
+            lightHandles.push_back(handle.get());
+            setup.lights.push_back(std::move(handle));
+        }
+    }
+
+    const auto shading = paramsOf(scene.value("shading", json()), "shading", {}, where, "shading");
+    check(lg_scene_create(context, setup.volume.get(), lightHandles.data(), lightHandles.size(), shading->get(),
+                          setup.scene.out()),
+          where + ": shading");
+    const auto camera = paramsOf(scene.value("camera", json()), "camera", {}, where, "camera");
+    check(lg_camera_create(context, camera->get(), setup.camera.out()), where + ": camera");
+
+    const json render = scene.value("render", json::object());
+    requireObject(render, where, "render");
+    const auto dimension = [&](const char* key, int fallback) {
+        if (!render.contains(key)) return fallback;
+        const json& v = render[key];
+        if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > 65536)
+            bad(where, std::string("render.") + key, "expected an integer from 1 to 65536, got " + v.dump());
+        return int(v.get<int64_t>());
+    };
+    setup.width = dimension("width", 960);
+    setup.height = dimension("height", 540);
+    setup.render = paramsOf(render, "render", {"width", "height"}, where, "render");
+
+    const json ms = scene.value("multiple_scattering", json());
+    if (!ms.is_null()) {
+        requireObject(ms, where, "multiple_scattering");
+        for (const auto& [key, value] : ms.items())
+            if (key != "enabled" && key != "graph" && key != "bake" && key != "cache" && key != "rebake")
+                bad(where, "multiple_scattering." + key, "unknown key (keys: enabled, graph, bake, cache, rebake)");
+        const json enabled = ms.value("enabled", json(true));
+        if (!enabled.is_boolean()) bad(where, "multiple_scattering.enabled", "expected true or false");
+        setup.multipleScattering = enabled.get<bool>();
+        const json rebake = ms.value("rebake", json(false));
+        if (!rebake.is_boolean()) bad(where, "multiple_scattering.rebake", "expected true or false");
+        setup.rebake = rebake.get<bool>();
+        if (ms.contains("cache")) setup.msgCache = resolve(baseDir, stringAt(ms, "cache", where, "multiple_scattering"));
+        setup.graph = paramsOf(ms.value("graph", json()), "graph", {}, where, "multiple_scattering.graph");
+        setup.bake = paramsOf(ms.value("bake", json()), "msg", {}, where, "multiple_scattering.bake");
+    } else {
+        setup.graph = std::make_unique<Params>();
+        setup.bake = std::make_unique<Params>();
+    }
+
+    const json output = scene.value("output", json());
+    setup.image = paramsOf(output, "image", {"exr", "preview"}, where, "output");
+    if (output.is_object()) {
+        if (output.contains("exr")) setup.exrPath = resolve(baseDir, stringAt(output, "exr", where, "output"));
+        if (output.contains("preview")) setup.previewPath = resolve(baseDir, stringAt(output, "preview", where, "output"));
+    }
+    return setup;
+}

@@ -1,0 +1,166 @@
+"""The `lightgraph` command line, run as a user would: every subcommand, scene-file errors
+with the key (or line and column) at fault, exit codes, and the example scenes."""
+import json
+import os
+import pathlib
+import subprocess
+
+import OpenEXR
+import pytest
+
+CLI = os.environ.get("LIGHTGRAPH_CLI", "lightgraph")
+DATA = pathlib.Path(os.environ.get("LG_TEST_DATA", "../shared/data"))
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+SMALL_CLOUD = {
+    "volume": {"procedural": "cloud", "resolution": 32},
+    "shading": {"density_scale": 6.0},
+    "lights": [{"type": "distant", "direction": [0.5, -1, -0.3], "intensity": 3.0}],
+    "camera": {"position": [0, 0.3, 4], "look_at": [0, 0, 0], "fov": 35},
+    "render": {"width": 32, "height": 24, "samples": 1},
+    "multiple_scattering": {"graph": {"iterations": 2}},
+}
+
+
+def run(*args, cwd=None):
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+def write_scene(tmp_path, scene, name="scene.json"):
+    path = tmp_path / name
+    path.write_text(scene if isinstance(scene, str) else json.dumps(scene, indent=2))
+    return path
+
+
+def exr_channels(path):
+    """Layer name -> pixels (height, width, channels); OpenEXR groups R, G, B, A as "RGBA"."""
+    with OpenEXR.File(str(path)) as f:
+        return {name: channel.pixels.copy() for name, channel in f.channels().items()}
+
+
+def test_render_writes_every_aov(tmp_path):
+    scene = write_scene(tmp_path, SMALL_CLOUD)
+    result = run("render", scene, "-o", tmp_path / "out.exr", "--preview", tmp_path / "out.png", "-q")
+    assert result.returncode == 0, result.stderr
+    channels = exr_channels(tmp_path / "out.exr")
+    assert {"RGBA", "single", "multiple", "emission"} <= set(channels)
+    multiple = channels["multiple"]
+    single = channels["single"]
+    assert multiple.shape == (24, 32, 3)
+    assert multiple.sum() > 0.05 * single.sum() > 0  # multiple scattering is there
+    assert (tmp_path / "out.png").stat().st_size > 100
+
+
+def test_set_overrides_values(tmp_path):
+    scene = write_scene(tmp_path, SMALL_CLOUD)
+    result = run("render", scene, "-o", tmp_path / "a.exr", "-q", "--set", "render.width=20",
+                 "--set", "multiple_scattering.enabled=false", "--set", "lights.0.intensity=1")
+    assert result.returncode == 0, result.stderr
+    channels = exr_channels(tmp_path / "a.exr")
+    assert channels["RGBA"].shape[1] == 20
+    assert channels["multiple"].max() == 0
+
+
+@pytest.mark.parametrize("override, fragment", [
+    ("shading.densty_scale=2", "did you mean 'density_scale'"),
+    ("shading.samples=2", "'samples' is not a shading parameter"),
+    ("shading.density_scale=\"thick\"", "shading.density_scale: expected a number"),
+    ("shading.absorption=[1,2]", "shading.absorption: expected a number or an array of three numbers"),
+    ("render.width=0", "render.width: expected an integer"),
+    ("render.samples=0", "'samples'"),
+    ("lights.0.type=\"laser\"", "unknown light type 'laser'"),
+    ("lights.0.position=[0,1,0]", "does not apply to a distant light"),
+    ("camera.fov=200", "'fov'"),
+    ("multiple_scattering.graph.iterations=1000000000", "'iterations'"),
+    ("lightz=[]", "lightz: unknown section"),
+])
+def test_bad_values_name_the_key(tmp_path, override, fragment):
+    scene = write_scene(tmp_path, SMALL_CLOUD)
+    result = run("render", scene, "-o", tmp_path / "x.exr", "-q", "--set", override)
+    assert result.returncode == 2, result.stderr
+    assert fragment in result.stderr
+    assert not (tmp_path / "x.exr").exists()
+
+
+def test_syntax_errors_give_line_and_column(tmp_path):
+    scene = write_scene(tmp_path, '{\n  "volume": {"procedural": "cloud"},\n  "shading": {"density_scale": 2,,}\n}\n')
+    result = run("render", scene, "-q")
+    assert result.returncode == 2
+    assert f"{scene}:3:" in result.stderr
+
+
+def test_missing_files_are_runtime_errors(tmp_path):
+    scene = write_scene(tmp_path, {"volume": {"file": "nowhere.vdb"}})
+    result = run("render", scene, "-q")
+    assert result.returncode == 1
+    assert "volume.file" in result.stderr and "nowhere.vdb" in result.stderr
+    assert run("render", tmp_path / "absent.json").returncode == 1
+
+
+def test_usage_errors_exit_2():
+    assert run().returncode == 2
+    assert run("render").returncode == 2
+    assert run("render", "x.json", "--no-such-flag").returncode == 2
+    assert run("render", "--help").returncode == 0
+    assert run("--version").stdout.strip() != ""
+
+
+def test_bake_writes_a_grid_that_render_reuses(tmp_path):
+    scene = dict(SMALL_CLOUD, multiple_scattering={"graph": {"iterations": 2}, "cache": "ms.vdb"})
+    path = write_scene(tmp_path, scene)
+    result = run("bake", path, "-o", tmp_path / "baked.vdb", "-q")
+    assert result.returncode == 0, result.stderr
+    info = run("info", tmp_path / "baked.vdb")
+    assert info.returncode == 0 and "ms" in info.stdout and "vec3s" in info.stdout
+    first = run("render", path, "-o", tmp_path / "1.exr", "-v")
+    assert first.returncode == 0 and "create-graph" in first.stdout
+    assert (tmp_path / "ms.vdb").exists()  # the cache, beside the scene
+    second = run("render", path, "-o", tmp_path / "2.exr", "-v")
+    assert second.returncode == 0 and "read" in second.stdout and "create-graph" not in second.stdout
+    a = exr_channels(tmp_path / "1.exr")["multiple"]
+    b = exr_channels(tmp_path / "2.exr")["multiple"]
+    assert (a == b).all()
+
+
+def test_info_lists_grids():
+    plume = DATA / "plume_f050.vdb"
+    if not plume.exists():
+        pytest.skip("shared data not available")
+    result = run("info", plume)
+    assert result.returncode == 0
+    assert "100555 active voxels" in result.stdout
+    assert "velocity" in result.stdout and "vec3s" in result.stdout
+    assert run("info", "/nonexistent.vdb").returncode == 1
+
+
+def test_params_lists_the_registry_and_matches_the_docs():
+    text = run("params")
+    assert text.returncode == 0
+    for name in ("density_scale", "iterations", "points_per_kernel", "primary_step", "scatter_scale"):
+        assert name in text.stdout
+    markdown = run("params", "--format", "markdown")
+    assert markdown.stdout == (ROOT / "docs" / "parameters.md").read_text(), \
+        "docs/parameters.md is stale: regenerate it with `lightgraph params --format markdown`"
+    assert run("params", "--scope", "nothing").returncode == 2
+    only_graph = run("params", "--scope", "graph").stdout
+    assert "iterations" in only_graph and "primary_step" not in only_graph
+
+
+def test_demo_renders(tmp_path):
+    result = run("demo", "-o", tmp_path / "d.exr", "--preview", tmp_path / "d.png", "--width", 32, "--height", 24,
+                 "--resolution", 32, "--iterations", 2, "--samples", 1, "-q")
+    assert result.returncode == 0, result.stderr
+    assert "multiple" in exr_channels(tmp_path / "d.exr")
+
+
+@pytest.mark.parametrize("name", ["cloud", "plume", "fire"])
+def test_example_scenes_render(tmp_path, name):
+    scene = ROOT / "examples" / "scenes" / f"{name}.json"
+    if name != "cloud" and not (DATA / "plume_f050.vdb").exists():
+        pytest.skip("shared data not available")
+    result = run("render", scene, "-o", tmp_path / "e.exr", "--preview", tmp_path / "e.png", "-q",
+                 "--set", "render.width=24", "--set", "render.height=32", "--set", "render.samples=1",
+                 "--set", "multiple_scattering.graph.iterations=2", "--set", "multiple_scattering.cache=\"\"")
+    assert result.returncode == 0, result.stderr
+    rgba = exr_channels(tmp_path / "e.exr")["RGBA"]
+    assert rgba[..., 3].max() > 0.1  # the volume is in view
