@@ -364,8 +364,8 @@ LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, doubl
 /* What an MSG lookup returns at a world point x, for the scene the MSG belongs to:
  *  LG_MSG_RAW       M(x): the grid's diffused light, trilinear (an irradiance-like quantity,
  *                   albedo-weighted once, before the phase function).
- *  LG_MSG_RADIANCE  the multiple-scattering source radiance S(x) = M(x) · albedo · 1/(4π) ·
- *                   clamp(ρ(x), 0, 1)^scatter_mask_power · scatter_scale, with ρ the scaled,
+ *  LG_MSG_RADIANCE  the multiple-scattering source radiance S(x) = M(x) · albedo · scatter_tint ·
+ *                   1/(4π) · clamp(ρ(x), 0, 1)^scatter_mask_power · scatter_scale, with ρ the scaled,
  *                   clamped density. lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
  *                   like an emitter of radiance S: use it where a host weights sources so.
  *  LG_MSG_EMISSION  the same as an emission coefficient per world length, σ_t(x) · S(x), for

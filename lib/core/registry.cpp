@@ -70,6 +70,13 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("shading", "scatter_scale", 1.0, 0, kBig, false,
                    "Multiplier of multiple scattering read from the multiple-scattering grid "
                    "(1 adds the grid's estimate as it is)."),
+        float3Param("shading", "scatter_tint", {1, 1, 1}, 0, kBig,
+                    "Per-channel multiplier of multiple scattering (the original's inverse scattering "
+                    "tint in legacy mode)."),
+        stringParam("shading", "emission_model", "per_length",
+                    "How emission enters: 'per_length' (an emission coefficient per world length, as "
+                    "Cycles) or 'opacity' (a radiance weighted by each step's opacity, as the original "
+                    "LightGraph)."),
         floatParam("shading", "scatter_mask_power", 0.25, 0, 16, false,
                    "Exponent p of the density mask clamp(density, 0, 1)^p that restores fine detail "
                    "in the coarse multiple-scattering grid; 0 disables the mask."),

@@ -76,11 +76,13 @@ public:
 private:
     // An emitter of j per length in a medium of extinction σ glows with radiance j/σ; as light
     // arriving from every direction that is 4π j/σ (σ floored by the scatter-density minimum).
+    // With emission_model "opacity" the ramp gives that radiance directly.
     Rgb emitted(const Vec3& p, const openvdb::Vec3d& index) {
         const openvdb::Vec3d e = scene_.volume->grids().emissionSharesIndexSpace
                                      ? index
                                      : scene_.volume->grids().emission->transform().worldToIndex(toVdb(p));
         const Rgb j = shading_.emission(emission_->sample(e));
+        if (shading_.emissionIsRadiance) return j * float(4 * kPi);  // already a radiance
         const float rho = std::max(graph_.scatterDensity(shading_, density_.sample(index)), graph_.scatterDensityMin);
         Rgb out;
         for (int c = 0; c < 3; ++c) {

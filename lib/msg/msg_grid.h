@@ -34,7 +34,7 @@ public:
     // lg_render_tile weights by T (1 - e^{-σ_t Δ}).
     static Rgb radiance(const Shading& s, Rgb raw, float rho) {
         const float mask = s.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), s.scatterMaskPower) : 1.0f;
-        return raw * s.albedo * float(kInv4Pi * s.scatterScale * mask);
+        return raw * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale * mask);
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {

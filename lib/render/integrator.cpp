@@ -125,8 +125,8 @@ struct Integrator::State {
                 const Vec3 world = eye + dir * t;
                 Rgb j;
                 if (needs.emission) j = shading.emission(emissionAt(world, index));
-                if (rho <= 0) {
-                    if (!j.isBlack()) out.emission += T * j * float(step);
+                if (rho <= 0) {  // radiance-like emission needs an opaque medium to show
+                    if (!j.isBlack() && !shading.emissionIsRadiance) out.emission += T * j * float(step);
                     continue;
                 }
                 // Exact integrals over the step for constant density: ∫T = T (1 - e^-τ) / σ_t ρ,
@@ -141,7 +141,7 @@ struct Integrator::State {
                 }
                 if (needs.lights && !lights.empty())
                     out.single += T * opacity * singleWeight * incidentLight(world, index, lightRng);
-                if (!j.isBlack()) out.emission += T * emissionWeight * j;
+                if (!j.isBlack()) out.emission += T * (shading.emissionIsRadiance ? opacity : emissionWeight) * j;
                 if (multiple)
                     out.multiple += T * opacity * MsgSampler::radiance(shading, multiple->raw(toVdb(world)), rho);
                 T = T * stepT;

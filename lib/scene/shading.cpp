@@ -97,6 +97,11 @@ Shading Shading::fromParams(const ParamReader& params) {
     s.temperatureMax = float(params.getFloat("emission_temperature_max"));
     s.scatterScale = float(params.getFloat("scatter_scale"));
     s.scatterMaskPower = float(params.getFloat("scatter_mask_power"));
+    s.scatterTint = toRgb(params.getFloat3("scatter_tint"));
+    const std::string model = params.getString("emission_model");
+    if (model != "per_length" && model != "opacity")
+        fail(Status::InvalidArgument, "parameter 'emission_model' is '" + model + "'; expected per_length or opacity");
+    s.emissionIsRadiance = model == "opacity";
     if (!(s.temperatureMax > s.temperatureMin))
         fail(Status::InvalidArgument,
              "parameter 'emission_temperature_max' (" + std::to_string(s.temperatureMax) +

@@ -40,6 +40,8 @@ struct Shading {
     ColorRamp emissionRamp;
     float temperatureMin = 0, temperatureMax = 1;
     float scatterScale = 1, scatterMaskPower = 0.25f;  // multiple-scattering lookup
+    Rgb scatterTint{1.0f};
+    bool emissionIsRadiance = false;  // emission_model "opacity": radiance weighted by opacity
 
     // Derived (see finalize()).
     Rgb extinction;  // absorption + scattering
@@ -54,7 +56,7 @@ struct Shading {
     float shadowDensity(float raw) const {
         return std::clamp(raw * densityScale * shadowDensityScale, 0.0f, densityMax);
     }
-    // Emission per world length for an emission-grid value.
+    // Emission for an emission-grid value: per world length, or (emissionIsRadiance) a radiance.
     Rgb emission(float temperature) const {
         const float t = (temperature - temperatureMin) / (temperatureMax - temperatureMin);
         return emissionRamp.evaluate(t) * emissionScale;

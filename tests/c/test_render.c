@@ -150,6 +150,25 @@ static void emission_matches_closed_form(void** state) {
         assert_memory_equal(only.emission, img.emission, sizeof(float) * 16 * 16 * 3);
         for (i = 0; i < 16 * 16 * 4; ++i) assert_true(only.beauty[i] == 0.0f);
     }
+    /* The original's model: a radiance weighted by opacity, so a constant colour c gives
+     * exactly c (1 - e^{-tau}). */
+    {
+        lg_params* q = test_params();
+        lg_scene* glow = NULL;
+        LG_CHECK(lg_params_set_float3(q, "absorption", 1, 1, 1));
+        LG_CHECK(lg_params_set_float3(q, "scattering", 0, 0, 0));
+        LG_CHECK(lg_params_set_float(q, "emission_scale", 2));
+        LG_CHECK(lg_params_set_string(q, "emission_ramp", "0:1,0.5,0.25"));
+        LG_CHECK(lg_params_set_string(q, "emission_model", "opacity"));
+        LG_CHECK(lg_scene_create(ctx, slab, NULL, 0, q, &glow));
+        test_render(ctx, glow, top, p, &img);
+        assert_close(test_centre_mean(img.emission, 3, 0, 16, 16, 8), 2 * (1 - exp(-1.0)), 1e-3, "opacity-weighted red");
+        assert_close(test_centre_mean(img.emission, 3, 2, 16, 16, 8), 0.5 * (1 - exp(-1.0)), 1e-3, "opacity-weighted blue");
+        LG_CHECK(lg_params_set_string(q, "emission_model", "glowing"));
+        lg_scene_release(glow);
+        LG_EXPECT_ERROR(lg_scene_create(ctx, slab, NULL, 0, q, &glow), LG_ERROR_INVALID_ARGUMENT, "emission_model");
+        lg_params_destroy(q);
+    }
     test_image_free(&img);
     test_image_free(&only);
     lg_params_destroy(p);
