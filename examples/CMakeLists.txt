@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 # The `lightgraph` command-line renderer: uses the public C API only.
 add_executable(lightgraph_cli lightgraph/main.cpp lightgraph/demo.cpp lightgraph/commands.cpp
-  lightgraph/progress.cpp lightgraph/scene_file.cpp)
+  lightgraph/legacy.cpp lightgraph/progress.cpp lightgraph/scene_file.cpp)
 set_target_properties(lightgraph_cli PROPERTIES OUTPUT_NAME lightgraph)
 target_link_libraries(lightgraph_cli PRIVATE lightgraph CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(lightgraph_cli PRIVATE ${LG_WARNINGS})

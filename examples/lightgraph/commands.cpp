@@ -32,19 +32,39 @@ struct Loaded {
     SceneSetup setup;
 };
 
-Loaded load(const RenderOptions& options, const CommonOptions& common, ProgressPrinter& progress) {
+Loaded load(nlohmann::json scene, const std::string& where, const std::string& baseDir, const RenderOptions& options,
+            const CommonOptions& common, ProgressPrinter& progress) {
     Loaded l;
     check(lg_context_create(l.context.out()));
     check(lg_context_set_threads(l.context.get(), common.threads));
     progress.attach(l.context.get());
-    nlohmann::json scene = readSceneFile(options.scenePath);
     applyOverrides(scene, options.overrides);
-    l.setup = buildScene(l.context.get(), scene, options.scenePath, directoryOf(options.scenePath));
+    l.setup = buildScene(l.context.get(), scene, where, baseDir);
     return l;
 }
 
+// Beauty, single, multiple and emission side by side, each over black, as one preview image.
+void writeContactSheet(lg_context* context, const std::string& path, int w, int h, const std::vector<float>* aovs[4],
+                       const lg_params* image) {
+    std::vector<float> sheet(size_t(4) * w * h * 4, 0.0f);
+    for (int a = 0; a < 4; ++a) {
+        const int channels = a == 0 ? 4 : 3;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float* src = &(*aovs[a])[(size_t(y) * w + x) * channels];
+                float* dst = &sheet[(size_t(y) * 4 * w + size_t(a) * w + x) * 4];
+                dst[0] = src[0];
+                dst[1] = src[1];
+                dst[2] = src[2];
+                dst[3] = 1;
+            }
+    }
+    const lg_aov_buffer buffer = {LG_AOV_BEAUTY, 0, sheet.data(), 4, 16 * int64_t(w)};
+    check(lg_image_write(context, path.c_str(), 4 * w, h, &buffer, 1, image), "--contact-sheet");
+}
+
 // The multiple-scattering grid: read from the cache when it exists, else baked (and cached).
-Msg multipleScattering(Loaded& l, const CommonOptions& common) {
+Msg multipleScattering(Loaded& l, const CommonOptions& common, const std::string& graphDumpDir = "") {
     Msg msg;
     SceneSetup& s = l.setup;
     if (!s.msgCache.empty() && !s.rebake && std::ifstream(s.msgCache)) {
@@ -58,6 +78,15 @@ Msg multipleScattering(Loaded& l, const CommonOptions& common) {
     const double graphSeconds = secondsSince(start);
     check(lg_msg_bake(l.context.get(), graph.get(), nullptr, s.bake->get(), msg.out()), "multiple_scattering.bake");
     if (!s.msgCache.empty()) check(lg_msg_write(msg.get(), s.msgCache.c_str()), "multiple_scattering.cache");
+    if (!graphDumpDir.empty()) {
+        size_t iterations = 0;
+        lg_graph_iteration_count(graph.get(), &iterations);
+        for (size_t i = 0; i < iterations; ++i) {
+            char name[32];
+            std::snprintf(name, sizeof name, "/graph_%04zu.ply", i);
+            check(lg_graph_write_ply(graph.get(), msg.get(), i, (graphDumpDir + name).c_str()), "graph dump");
+        }
+    }
     if (common.verbose) {
         double points, edges, paths, lighting, diffusion, raster;
         lg_graph_stage_seconds(graph.get(), "points", &points);
@@ -84,9 +113,19 @@ int exitCodeFor(int status) { return status == LG_ERROR_INVALID_ARGUMENT ? 2 : 1
 
 int runRender(const RenderOptions& options, const CommonOptions& common) {
     try {
+        return renderScene(readSceneFile(options.scenePath), options.scenePath, directoryOf(options.scenePath), options,
+                           common);
+    } catch (const Failure& f) {
+        return report(f, "render");
+    }
+}
+
+int renderScene(const nlohmann::json& scene, const std::string& where, const std::string& baseDir,
+                const RenderOptions& options, const CommonOptions& common) {
+    try {
         ProgressPrinter progress(common.quiet);
         const auto start = Clock::now();
-        Loaded l = load(options, common, progress);
+        Loaded l = load(scene, where, baseDir, options, common, progress);
         SceneSetup& s = l.setup;
         const std::string exr = !options.exrPath.empty() ? options.exrPath
                                 : !s.exrPath.empty()     ? s.exrPath
@@ -94,7 +133,7 @@ int runRender(const RenderOptions& options, const CommonOptions& common) {
         const std::string preview = !options.previewPath.empty() ? options.previewPath : s.previewPath;
         const double loadSeconds = secondsSince(start);
         Msg msg;
-        if (s.multipleScattering) msg = multipleScattering(l, common);
+        if (s.multipleScattering) msg = multipleScattering(l, common, options.graphDumpDir);
 
         const int w = s.width, h = s.height;
         std::vector<float> beauty(size_t(w) * h * 4), single(size_t(w) * h * 3), multiple(single.size()),
@@ -112,6 +151,10 @@ int runRender(const RenderOptions& options, const CommonOptions& common) {
         const double renderSeconds = secondsSince(renderStart);
         check(lg_image_write(l.context.get(), exr.c_str(), w, h, buffers, 4, s.image->get()), "output");
         if (!preview.empty()) check(lg_image_write(l.context.get(), preview.c_str(), w, h, buffers, 1, s.image->get()), "output");
+        if (!options.contactSheet.empty()) {
+            const std::vector<float>* aovs[4] = {&beauty, &single, &multiple, &emission};
+            writeContactSheet(l.context.get(), options.contactSheet, w, h, aovs, s.image->get());
+        }
         if (common.verbose) std::printf("load %.2f s, render %.2f s (%dx%d)\n", loadSeconds, renderSeconds, w, h);
         if (!common.quiet)
             std::printf("wrote %s%s%s\n", exr.c_str(), preview.empty() ? "" : ", ", preview.c_str());
@@ -124,7 +167,8 @@ int runRender(const RenderOptions& options, const CommonOptions& common) {
 int runBake(const RenderOptions& options, const CommonOptions& common) {
     try {
         ProgressPrinter progress(common.quiet);
-        Loaded l = load(options, common, progress);
+        Loaded l = load(readSceneFile(options.scenePath), options.scenePath, directoryOf(options.scenePath), options,
+                        common, progress);
         l.setup.msgCache = options.exrPath;  // -o: where the grid goes
         l.setup.rebake = true;
         Msg msg = multipleScattering(l, common);

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 struct CommonOptions {
     bool quiet = false, verbose = false;
     int threads = 0;
@@ -13,9 +15,14 @@ struct CommonOptions {
 struct RenderOptions {
     std::string scenePath, exrPath, previewPath;
     std::vector<std::string> overrides;
+    std::string contactSheet;  // one PNG with beauty, single, multiple and emission side by side
+    std::string graphDumpDir;  // PLY of every graph iteration (the original's -geoDump)
 };
 
 int runRender(const RenderOptions& options, const CommonOptions& common);
+// Renders an already parsed scene (`where` names it in messages; paths resolve from baseDir).
+int renderScene(const nlohmann::json& scene, const std::string& where, const std::string& baseDir,
+                const RenderOptions& options, const CommonOptions& common);
 int runBake(const RenderOptions& options, const CommonOptions& common);
 int runInfo(const std::string& path, const CommonOptions& common);
 int runParams(const std::string& scope, const std::string& format);

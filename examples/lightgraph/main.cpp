@@ -2,14 +2,21 @@
 //   lightgraph render SCENE.json [-o out.exr] [--preview out.png] [--set key=value ...]
 //   lightgraph bake SCENE.json -o ms.vdb      lightgraph info FILE.vdb
 //   lightgraph params [--scope S] [--format text|markdown]      lightgraph demo
+//   lightgraph render -vdbIn a.vdb -exrOut a.exr ...   (the original LightGraph's flags)
 // Exit codes: 0 ok, 1 runtime error, 2 usage or input error.
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "demo.h"
+#include "legacy.h"
 #include "lightgraph.h"
 
 int main(int argc, char** argv) {
+    // The original LightGraph's single-dash flags (`lightgraph render -vdbIn a.vdb ...`).
+    if (argc > 1 && std::string(argv[1]) == "render") {
+        const std::vector<std::string> rest(argv + 2, argv + argc);
+        if (isLegacyCommandLine(rest)) return runLegacy(rest);
+    }
     CLI::App app{"lightgraph — volume rendering with LightGraph multiple scattering"};
     app.require_subcommand(1);
     app.set_version_flag("--version", lg_version_string());
@@ -26,6 +33,8 @@ int main(int argc, char** argv) {
     renderCommand->add_option("-o,--output", render.exrPath, "EXR with all AOVs (default: the scene's, else SCENE.exr)");
     renderCommand->add_option("--preview", render.previewPath, "Colour-managed preview (PNG/JPEG)");
     renderCommand->add_option("--set", render.overrides, "Override a scene value: KEY=VALUE, e.g. render.samples=16");
+    renderCommand->add_option("--contact-sheet", render.contactSheet,
+                              "Also write one PNG with beauty, single, multiple and emission side by side");
     addCommon(renderCommand);
 
     RenderOptions bake;
