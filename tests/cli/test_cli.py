@@ -40,7 +40,8 @@ def exr_channels(path):
 
 def test_render_writes_every_aov(tmp_path):
     scene = write_scene(tmp_path, SMALL_CLOUD)
-    result = run("render", scene, "-o", tmp_path / "out.exr", "--preview", tmp_path / "out.png", "-q")
+    result = run("render", scene, "-o", tmp_path / "out.exr", "--preview", tmp_path / "out.png",
+                 "--contact-sheet", tmp_path / "sheet.png", "-q")
     assert result.returncode == 0, result.stderr
     channels = exr_channels(tmp_path / "out.exr")
     assert {"RGBA", "single", "multiple", "emission"} <= set(channels)
@@ -49,6 +50,8 @@ def test_render_writes_every_aov(tmp_path):
     assert multiple.shape == (24, 32, 3)
     assert multiple.sum() > 0.05 * single.sum() > 0  # multiple scattering is there
     assert (tmp_path / "out.png").stat().st_size > 100
+    sheet = subprocess.run(["oiiotool", "--info", str(tmp_path / "sheet.png")], capture_output=True, text=True)
+    assert "128 x   24" in sheet.stdout or "128 x 24" in sheet.stdout  # four 32 x 24 panels
 
 
 def test_set_overrides_values(tmp_path):
