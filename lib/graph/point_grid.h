@@ -25,15 +25,11 @@ public:
     // Calls f(index) for every stored point within `radius` cells' reach of p (a superset).
     template <typename F>
     void near(const Vec3& p, double radius, F&& f) const {
-        const int reach = int(std::ceil(radius / cell_));
-        int c[3];
-        for (int a = 0; a < 3; ++a) c[a] = coord(p[a], a);
-        for (int z = std::max(0, c[2] - reach); z <= std::min(dims_[2] - 1, c[2] + reach); ++z)
-            for (int y = std::max(0, c[1] - reach); y <= std::min(dims_[1] - 1, c[1] + reach); ++y)
-                for (int x = std::max(0, c[0] - reach); x <= std::min(dims_[0] - 1, c[0] + reach); ++x)
-                    for (int32_t i : cells_[(size_t(z) * dims_[1] + y) * dims_[0] + x]) f(i);
+        any(p, radius, [&](int32_t i) {
+            f(i);
+            return false;
+        });
     }
-
     // True as soon as `test(index)` holds for a stored point within `radius` cells' reach of p.
     template <typename F>
     bool any(const Vec3& p, double radius, F&& test) const {
