@@ -122,6 +122,11 @@ LG_API lg_status lg_context_set_log_callback(lg_context* context, lg_log_fn fn, 
 LG_API lg_status lg_context_set_progress_callback(lg_context* context, lg_progress_fn fn,
                                                   void* user);
 
+/* Sets the memory (bytes) a call on this context may plan to keep (0 = no limit, the default).
+ * lg_graph_create and lg_msg_bake estimate what they would keep before allocating it and refuse
+ * with LG_ERROR_INVALID_ARGUMENT, the message giving the estimate, when it is above. Since 0.1. */
+LG_API lg_status lg_context_set_memory_limit(lg_context* context, uint64_t bytes);
+
 /* ============================================================================================
  * Parameters: a dictionary of named, typed values
  * ========================================================================================== */

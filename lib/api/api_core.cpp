@@ -94,6 +94,13 @@ lg_status lg_context_set_progress_callback(lg_context* context, lg_progress_fn f
     });
 }
 
+lg_status lg_context_set_memory_limit(lg_context* context, uint64_t bytes) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        context->context.setMemoryLimit(bytes);
+    });
+}
+
 lg_status lg_params_create(lg_params** out) {
     return guard(__func__, [&] {
         require(out, "out");

@@ -27,6 +27,10 @@ public:
     int threads() const { return threads_; }
     void setLog(LogFn fn, LogLevel minLevel);
     void setProgress(ProgressFn fn);
+    // Largest memory (bytes) a call may plan to keep; 0 = no limit.
+    void setMemoryLimit(uint64_t bytes) { memoryLimit_ = bytes; }
+    // Throws InvalidArgument naming `what` and the estimate when it exceeds the limit.
+    void checkMemory(double estimatedBytes, const std::string& what) const;
 
     void log(LogLevel level, const std::string& message) const;
     bool hasProgress() const { return bool(progress_); }
@@ -45,11 +49,13 @@ private:
     LogFn log_;
     LogLevel minLevel_ = LogLevel::Warning;
     ProgressFn progress_;
+    uint64_t memoryLimit_ = 0;
     mutable std::mutex callbackMutex_;
 };
 
-// Progress of one long call, shared by its worker threads. Reports at most every 1% and on
-// completion; once cancelled, every later check says so (the caller throws Status::Cancelled).
+// Progress of one long call, shared by its worker threads. Reports every 1% of the work and at
+// least every 20 ms while work advances, so that a cancel takes effect quickly even in long
+// stages; once cancelled, every later check says so (the caller throws Status::Cancelled).
 class Progress {
 public:
     Progress(const Context& context, const char* stage, uint64_t totalWork);
@@ -65,6 +71,7 @@ private:
     uint64_t total_;
     std::atomic<uint64_t> done_{0};
     std::atomic<uint64_t> nextReport_{0};
+    std::atomic<int64_t> lastReportNanos_{0};
     std::atomic<bool> cancelled_{false};
 };
 

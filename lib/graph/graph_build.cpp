@@ -261,10 +261,14 @@ struct IterationBuilder {
         return float(depth);
     }
 
-    void build(GraphIteration& it, uint64_t iteration, double& secondsPoints, double& secondsEdges, double& secondsPaths) {
+    // Builds one iteration, advancing `progress` by points + 10 units in all; returns early
+    // (leaving the iteration incomplete) once the progress callback cancels.
+    void build(GraphIteration& it, uint64_t iteration, Progress& progress, double& secondsPoints, double& secondsEdges,
+               double& secondsPaths) {
         using clock = std::chrono::steady_clock;
         const auto t0 = clock::now();
         throwPoints(it, iteration);
+        if (!progress.advance(5)) return;
         const auto t1 = clock::now();
         connect(it);
         for (GraphEdge& e : it.edges) e.depth = segmentDepth(it.points[e.a], it.points[e.b]);
@@ -276,14 +280,21 @@ struct IterationBuilder {
                           ? -std::log(settings.pathCutoff) / minExtinction
                           : std::numeric_limits<double>::infinity();
         const auto t2 = clock::now();
+        if (!progress.advance(5)) return;
+        size_t done = 0;  // progress units of this iteration's paths
         if (cachePaths(it.points.size())) {
             const size_t n = it.points.size();
             it.paths.resize(n * (n - 1) / 2);
             for (size_t i = 0; i + 1 < n; ++i) {
+                if (i % 16 == 15) {
+                    done += 16;
+                    if (!progress.advance(16)) return;
+                }
                 shortestDepths(it.adjacency, int(i), row, scratch, it.maxDepth);
                 std::copy(row.begin() + long(i) + 1, row.end(), it.paths.begin() + long(it.pairIndex(i, i + 1)));
             }
         }
+        progress.advance(uint64_t(settings.points) - std::min<uint64_t>(done, uint64_t(settings.points)));
         const auto t3 = clock::now();
         secondsPoints = std::chrono::duration<double>(t1 - t0).count();
         secondsEdges = std::chrono::duration<double>(t2 - t1).count();
@@ -308,15 +319,20 @@ std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr
     graph->iterations.resize(size_t(settings.iterations));
     const CandidateRegion region(*volume.grids().density);
     std::vector<double> seconds(size_t(settings.iterations) * 3, 0.0);
-    Progress progress(context, "graph", uint64_t(settings.iterations));
+    // Memory the graph keeps: the cached path depths dominate.
+    const double n = settings.points, pathBytes = n * n / 2 * sizeof(float) * settings.iterations;
+    const double keptBytes = (pathBytes <= double(settings.pathCacheMegabytes) * 1024 * 1024 ? pathBytes : 0) +
+                             settings.iterations * n * (sizeof(Vec3) + settings.maxEdges * 12.0);
+    context.checkMemory(keptBytes, "a graph of " + std::to_string(settings.iterations) + " iterations of " +
+                                       std::to_string(settings.points) + " points");
+    Progress progress(context, "graph", uint64_t(settings.iterations) * uint64_t(settings.points + 10));
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, settings.iterations), [&](const tbb::blocked_range<int>& range) {
             IterationBuilder builder(volume, scene->shading, settings, region);
             for (int i = range.begin(); i != range.end(); ++i) {
                 if (progress.cancelled()) return;
                 double* s = &seconds[size_t(i) * 3];
-                builder.build(graph->iterations[size_t(i)], uint64_t(i), s[0], s[1], s[2]);
-                progress.advance(1);
+                builder.build(graph->iterations[size_t(i)], uint64_t(i), progress, s[0], s[1], s[2]);
             }
         });
     });

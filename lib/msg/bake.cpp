@@ -104,14 +104,16 @@ private:
 
 // D_i = Σ_j T_ij / S_j · L_j with T_ij = exp(-σ_t · depth_ij) and S_j = Σ_i T_ij, per channel:
 // every column sums to one, so diffusion moves light and never creates or loses any.
-void diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<Rgb>& received,
-             std::vector<Rgb>& diffused, DijkstraScratch& scratch) {
+// Returns false (diffusion incomplete) once the progress callback cancels.
+bool diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<Rgb>& received,
+             std::vector<Rgb>& diffused, DijkstraScratch& scratch, Progress& progress) {
     const size_t n = it.points.size();
     diffused.assign(n, Rgb());
     std::vector<float> depth;
     std::vector<Rgb> t(n);
     const bool grey = extinction.r == extinction.g && extinction.g == extinction.b;  // one exp per pair
     for (size_t j = 0; j < n; ++j) {
+        if (j % 16 == 15 && !progress.advance(16)) return false;
         if (received[j].isBlack()) continue;
         it.depthsFrom(int(j), depth, scratch);
         Rgb sum;
@@ -129,6 +131,8 @@ void diffuse(const GraphIteration& it, const Rgb& extinction, const std::vector<
         const Rgb share(received[j].r / sum.r, received[j].g / sum.g, received[j].b / sum.b);
         for (size_t i = 0; i < n; ++i) diffused[i] += t[i] * share;
     }
+    progress.advance(n % 16);
+    return true;
 }
 
 // Adapts the aggregated points to OpenVDB's PositionWrapper concept.
@@ -202,7 +206,14 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     const int iterations = int(graph.iterations.size());
     std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
     std::vector<double> seconds(size_t(iterations) * 2, 0.0);
-    Progress progress(context, "bake", uint64_t(iterations) + 1);
+    size_t totalPoints = 0;
+    for (const GraphIteration& it : graph.iterations) totalPoints += it.points.size();
+    const Volume& bakeVolume = *lights->volume;
+    const double msgVoxels = double(bakeVolume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
+                        "baking " + std::to_string(totalPoints) + " graph vertices");
+    // Units: one per vertex lit, one per vertex diffused, and the rasterisation as one pass.
+    Progress progress(context, "bake", 2 * uint64_t(totalPoints) + 1);
 
     // Lighting and diffusion, per iteration in parallel; each keyed by (seed, iteration, vertex).
     context.run([&] {
@@ -216,14 +227,15 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
                 const auto t0 = clock::now();
                 v.received.resize(it.points.size());
                 for (size_t p = 0; p < it.points.size(); ++p) {
+                    if (p % 64 == 63 && !progress.advance(64)) return;
                     RandomStream rng(hashKey(settings.seed, uint64_t(i), uint64_t(p)));
                     v.received[p] = lighter.light(it.points[p], rng);
                 }
+                progress.advance(it.points.size() % 64);
                 const auto t1 = clock::now();
-                diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch);
+                if (!diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch, progress)) return;
                 seconds[size_t(i) * 2] = std::chrono::duration<double>(t1 - t0).count();
                 seconds[size_t(i) * 2 + 1] = std::chrono::duration<double>(clock::now() - t1).count();
-                progress.advance(1);
             }
         });
     });
@@ -238,7 +250,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
         points.insert(points.end(), it.points.begin(), it.points.end());
         values.insert(values.end(), vertices[size_t(i)].diffused.begin(), vertices[size_t(i)].diffused.end());
     }
-    const Volume& volume = *lights->volume;
+    const Volume& volume = bakeVolume;
     auto grid = std::make_unique<MsgGrid>();
     grid->grid = msgTopology(*volume.grids().density, settings.gridFactor * volume.voxelSize());
     double radius = 0;

@@ -25,7 +25,8 @@ void renderTile(const Context& context, const Scene& scene, const Camera& camera
     needs.lights = targets.wants(Aov::Beauty) || targets.wants(Aov::Single);
     needs.emission = targets.wants(Aov::Beauty) || targets.wants(Aov::Emission);
     needs.multiple = targets.wants(Aov::Beauty) || targets.wants(Aov::Multiple);
-    Progress progress(context, "render", uint64_t(region.height));
+    Progress progress(context, "render", uint64_t(region.height) * uint64_t(region.width));
+    constexpr int kChunk = 32;  // pixels between progress reports (and cancellation checks)
     const float invSamples = 1.0f / float(settings.samples);
 
     context.run([&] {
@@ -35,6 +36,7 @@ void renderTile(const Context& context, const Scene& scene, const Camera& camera
                 if (progress.cancelled()) return;
                 const int py = region.y0 + row;
                 for (int col = 0; col < region.width; ++col) {
+                    if (col % kChunk == kChunk - 1 && !progress.advance(kChunk)) return;
                     const int px = region.x0 + col;
                     const uint64_t pixel = uint64_t(py) * uint64_t(region.imageWidth) + uint64_t(px);
                     Rgb single, multiple, emission;
@@ -64,7 +66,7 @@ void renderTile(const Context& context, const Scene& scene, const Camera& camera
                     if (targets.wants(Aov::Multiple)) writeRgb(targets[Aov::Multiple], col, row, multiple);
                     if (targets.wants(Aov::Emission)) writeRgb(targets[Aov::Emission], col, row, emission);
                 }
-                progress.advance(1);
+                progress.advance(uint64_t(region.width % kChunk));
             }
         });
     });

@@ -1,8 +1,10 @@
+find_package(Threads REQUIRED)
+
 
 # One cmocka executable per area of the public C API; each is a ctest test labelled "c".
 function(lg_c_test name)
   add_executable(${name} ${name}.c)
-  target_link_libraries(${name} PRIVATE lightgraph PkgConfig::CMOCKA m)
+  target_link_libraries(${name} PRIVATE lightgraph PkgConfig::CMOCKA m Threads::Threads)
   target_compile_options(${name} PRIVATE ${LG_WARNINGS})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "c" TIMEOUT 600
@@ -25,3 +27,4 @@ set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
 lg_c_test(test_multiple)
 set_tests_properties(test_multiple PROPERTIES FIXTURES_SETUP cloud_graph)
 lg_c_test(test_extremes)
+lg_c_test(test_concurrency)
