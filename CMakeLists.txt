@@ -19,6 +19,11 @@ endif()
 
 option(LG_BUILD_TESTS "Build the test suite" ON)
 set(LG_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address' (ASan+UBSan) or 'thread'")
+option(LG_FUZZ "Build the libFuzzer harnesses (clang; ASan + UBSan everywhere)" OFF)
+if(LG_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(LG_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +51,9 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRE
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 
 set(LG_WARNINGS -Wall -Wextra -Werror)
+if(LG_FUZZ)
+  set(LG_WARNINGS -Wall -Wextra)  # clang's warning set differs; the gcc build is the one gated
+endif()
 
 # The library's sources; the shared library exports only lg_* (hidden visibility + version script).
 add_library(lightgraph_objects OBJECT
@@ -91,14 +99,19 @@ target_link_libraries(lightgraph PRIVATE OpenVDB::openvdb TBB::tbb OpenImageIO::
 set_target_properties(lightgraph PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS ${PROJECT_SOURCE_DIR}/lib/lightgraph.map)
-target_link_options(lightgraph PRIVATE
-  "LINKER:--version-script=${PROJECT_SOURCE_DIR}/lib/lightgraph.map" "LINKER:--no-undefined")
+target_link_options(lightgraph PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/lib/lightgraph.map")
+if(NOT LG_FUZZ)  # clang links the sanitizer runtimes into the fuzzer executables, not the library
+  target_link_options(lightgraph PRIVATE "LINKER:--no-undefined")
+endif()
 
 add_subdirectory(examples)
 add_subdirectory(bench)
 if(LG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LG_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install: library, header, CMake package, pkg-config

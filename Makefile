@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test install bench test-asan test-tsan clean
+.PHONY: all deps configure build demo test install bench test-asan test-tsan fuzz clean
 
 all: build
 
@@ -41,5 +41,9 @@ test-tsan: deps
 	$(MAKE) BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=thread build
 	TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --test-dir build-tsan --output-on-failure -L c
 
+# libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each (default 60).
+fuzz: deps
+	scripts/fuzz.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-asan build-tsan
+	rm -rf build build-asan build-tsan build-fuzz
