@@ -1,19 +1,8 @@
 /* Numerical extremes: finite output (or a clear error) at the edges of every range, and the
  * physical invariance of the renderer under scaling the world by s and the density by 1/s. */
+#define LG_TEST_SHARED_CONTEXT
 #include "test_util.h"
 
-static lg_context* ctx;
-
-static int setup(void** state) {
-    (void)state;
-    return lg_context_create(&ctx) == LG_OK ? 0 : -1;
-}
-
-static int teardown(void** state) {
-    (void)state;
-    lg_context_release(ctx);
-    return 0;
-}
 
 /* A soft ball of n^3 voxels of size h, first voxel centre at origin. */
 static lg_volume* ball(int n, double h, const double origin[3]) {
@@ -266,5 +255,5 @@ int main(void) {
         cmocka_unit_test(light_intensities_and_albedos),
         cmocka_unit_test(iteration_and_kernel_extremes),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }

@@ -1,21 +1,10 @@
 /* Renders simple homogeneous media and compares with closed forms: transmittance, single
  * scattering under distant, point and environment lights. */
+#define LG_TEST_SHARED_CONTEXT
 #include "test_util.h"
 
 #define PI 3.14159265358979323846
 
-static lg_context* ctx;
-
-static int setup(void** state) {
-    (void)state;
-    return lg_context_create(&ctx) == LG_OK ? 0 : -1;
-}
-
-static int teardown(void** state) {
-    (void)state;
-    lg_context_release(ctx);
-    return 0;
-}
 
 /* A slab 1 world unit thick (z in [0, 1] after trilinear filtering: 16 voxels of h = 1/16 have
  * centres 0.5h .. 15.5h), `half_width` units wide either side of x = y = 0, density 1. The
@@ -272,5 +261,5 @@ int main(void) {
         cmocka_unit_test(environment_light_without_shadows),
         cmocka_unit_test(channels_are_independent),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }

@@ -133,4 +133,21 @@ static inline void assert_close(double actual, double expected, double relative,
         fail_msg("%s: got %.7g, expected %.7g (relative error %.3g > %.3g)", what, actual, expected, error, relative);
 }
 
+#ifdef LG_TEST_SHARED_CONTEXT
+/* One context for a whole cmocka group: cmocka_run_group_tests(tests, test_context_setup,
+ * test_context_teardown). */
+static lg_context* ctx;
+
+static inline int test_context_setup(void** state) {
+    (void)state;
+    return lg_context_create(&ctx) == LG_OK ? 0 : -1;
+}
+
+static inline int test_context_teardown(void** state) {
+    (void)state;
+    lg_context_release(ctx);
+    return 0;
+}
+#endif
+
 #endif

@@ -1,19 +1,8 @@
 /* Volumes: opening OpenVDB files (real Mantaflow data and generated fixtures), dense and
  * procedural construction, queries, and every way a file can be wrong. */
+#define LG_TEST_SHARED_CONTEXT
 #include "test_util.h"
 
-static lg_context* ctx;
-
-static int setup(void** state) {
-    (void)state;
-    return lg_context_create(&ctx) == LG_OK ? 0 : -1;
-}
-
-static int teardown(void** state) {
-    (void)state;
-    lg_context_release(ctx);
-    return 0;
-}
 
 static const char* fixture(const char* name) {
     static char path[1024];
@@ -286,5 +275,5 @@ int main(void) {
         cmocka_unit_test(empty_volume_renders_transparent),
         cmocka_unit_test(procedural_cloud_is_deterministic),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }
