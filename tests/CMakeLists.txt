@@ -14,6 +14,7 @@ set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures F
 
 add_subdirectory(c)
 add_subdirectory(internal)
+add_subdirectory(bindings)
 
 # The header compiles as C99 and as C++17, pedantic and warning-free.
 add_library(header_check OBJECT header/header_c99.c header/header_cxx17.cpp)

@@ -1,0 +1,157 @@
+"""Multiple scattering: graphs (create-graph), MSGs (bake-MSG), the emission lookup, the cache."""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any, Optional, Tuple
+
+import numpy as np
+
+from ._ffi import ffi, lib
+from ._buffers import float_pointer
+from ._handle import Handle
+from .context import Context, resolve
+from .errors import InvalidArgumentError, check
+from .params import lg_params
+from .scene import PathLike, Scene
+
+QUANTITIES = {"raw": lib.LG_MSG_RAW, "radiance": lib.LG_MSG_RADIANCE, "emission": lib.LG_MSG_EMISSION}
+
+
+@dataclass(frozen=True)
+class IterationStats:
+    points: int
+    edges: int
+    components: int
+    spacing: float
+
+
+class Graph(Handle):
+    """The random graphs of a scene's volume with their least-occluded paths (no light).
+    Parameters of scope "graph": iterations, points, seed, scatter_density_scale, ..."""
+
+    def __init__(self, scene: Scene, *, context: Optional[Context] = None, **params: Any):
+        ctx = resolve(context)
+        out = ffi.new("lg_graph**")
+        with lg_params("graph", params) as p:
+            ctx.call(lib.lg_graph_create, ctx.cdata, scene.cdata, p, out)
+        super().__init__(out[0], lib.lg_graph_release)
+        self.scene = scene
+
+    @property
+    def iterations(self) -> int:
+        out = ffi.new("size_t*")
+        check(lib.lg_graph_iteration_count(self.cdata, out))
+        return int(out[0])
+
+    def stats(self, iteration: int) -> IterationStats:
+        points, edges, components = (ffi.new("uint64_t*") for _ in range(3))
+        spacing = ffi.new("double*")
+        check(lib.lg_graph_iteration_stats(self.cdata, iteration, points, edges, components, spacing))
+        return IterationStats(int(points[0]), int(edges[0]), int(components[0]), spacing[0])
+
+    def stage_seconds(self, stage: str) -> float:
+        """CPU seconds of "points", "edges" or "paths", summed over iterations."""
+        out = ffi.new("double*")
+        check(lib.lg_graph_stage_seconds(self.cdata, stage.encode(), out))
+        return out[0]
+
+    @property
+    def retained_bytes(self) -> int:
+        out = ffi.new("uint64_t*")
+        check(lib.lg_graph_retained_bytes(self.cdata, out))
+        return int(out[0])
+
+    def write_ply(self, path: PathLike, iteration: int = 0, msg: Optional["Msg"] = None) -> None:
+        """Writes one iteration as ASCII PLY (with `msg`, each vertex's light too)."""
+        check(lib.lg_graph_write_ply(self.cdata, msg.cdata if msg is not None else ffi.NULL, iteration,
+                                     os.fsencode(path)))
+
+
+def _points(positions: Any) -> np.ndarray:
+    """An (N, 3) float32 view of the caller's points when its layout allows (rows may be strided)."""
+    points = np.asarray(positions)
+    if points.ndim == 1 and points.shape == (3,):
+        points = points.reshape(1, 3)
+    if points.ndim != 2 or points.shape[1] != 3:
+        raise InvalidArgumentError(f"positions must have shape (N, 3), got {points.shape}")
+    if points.dtype != np.float32 or points.strides[1] != 4 or points.strides[0] % 4 or points.strides[0] < 12:
+        points = np.ascontiguousarray(points, dtype=np.float32)
+    return points
+
+
+
+class Msg(Handle):
+    """A multiple-scattering grid: bake one from a graph (Msg.bake) or read one (Msg.read)."""
+
+    def __init__(self, pointer: Any):
+        super().__init__(pointer, lib.lg_msg_release)
+
+    @classmethod
+    def bake(cls, graph: Graph, scene: Optional[Scene] = None, *, context: Optional[Context] = None,
+             **params: Any) -> "Msg":
+        """Lights the graph's vertices by `scene`'s lights (default: the graph's scene), diffuses
+        and rasterises. Baking again with new lights reuses the graph. Parameters of scope "msg"."""
+        ctx = resolve(context)
+        out = ffi.new("lg_msg**")
+        with lg_params("msg", params) as p:
+            ctx.call(lib.lg_msg_bake, ctx.cdata, graph.cdata, scene.cdata if scene is not None else ffi.NULL,
+                     p, out)
+        return cls(out[0])
+
+    @classmethod
+    def read(cls, scene: Scene, path: PathLike, *, context: Optional[Context] = None) -> "Msg":
+        """Reads an MSG written by write() for a scene over the same volume."""
+        ctx = resolve(context)
+        out = ffi.new("lg_msg**")
+        ctx.call(lib.lg_msg_read, ctx.cdata, scene.cdata, os.fsencode(path), out)
+        return cls(out[0])
+
+    def write(self, path: PathLike) -> None:
+        """Writes a .vdb with a vec3 grid "ms" and LightGraph metadata."""
+        check(lib.lg_msg_write(self.cdata, os.fsencode(path)))
+
+    @property
+    def voxel_size(self) -> float:
+        out = ffi.new("double*")
+        check(lib.lg_msg_info(self.cdata, out, ffi.NULL))
+        return out[0]
+
+    @property
+    def active_voxels(self) -> int:
+        out = ffi.new("uint64_t*")
+        check(lib.lg_msg_info(self.cdata, ffi.NULL, out))
+        return int(out[0])
+
+    def stage_seconds(self, stage: str) -> float:
+        """CPU seconds of "lighting", "diffusion" or "rasterization"."""
+        out = ffi.new("double*")
+        check(lib.lg_msg_stage_seconds(self.cdata, stage.encode(), out))
+        return out[0]
+
+    def vertex_energy(self, iteration: int) -> Tuple[Tuple[float, float, float], Tuple[float, float, float]]:
+        """(received, diffused) light summed over the vertices of one iteration."""
+        received, diffused = ffi.new("double[3]"), ffi.new("double[3]")
+        check(lib.lg_msg_vertex_energy(self.cdata, iteration, received, diffused))
+        return (received[0], received[1], received[2]), (diffused[0], diffused[1], diffused[2])
+
+    def sample(self, positions: Any, quantity: str = "radiance", out: Optional[np.ndarray] = None) -> np.ndarray:
+        """Looks up world points: `positions` (N, 3) -> RGB (N, 3) float32 (written into `out`
+        when given, which may have strided rows). Quantities: "raw" (the grid), "radiance" (the
+        source radiance our renderer adds), "emission" (the same per unit length, for hosts such
+        as Cycles). Thread-safe; the GIL is released during the lookup."""
+        if quantity not in QUANTITIES:
+            raise InvalidArgumentError(f"unknown quantity '{quantity}' (one of {', '.join(QUANTITIES)})")
+        points = _points(positions)
+        count = points.shape[0]
+        if out is None:
+            out = np.empty((count, 3), dtype=np.float32)
+        elif (out.dtype != np.float32 or out.shape != (count, 3) or out.strides[1] != 4
+              or out.strides[0] % 4 or not out.flags.writeable):
+            raise InvalidArgumentError(f"out must be a writeable float32 array of shape ({count}, 3) "
+                                       "with contiguous rows")
+        if count:
+            check(lib.lg_msg_sample_batch(self.cdata, QUANTITIES[quantity], count,
+                                          float_pointer(points), points.strides[0] // 4,
+                                          float_pointer(out), out.strides[0] // 4))
+        return out

@@ -1,0 +1,13 @@
+# The language bindings' tests: each compares its results with this C program's, bit for bit.
+add_executable(reference_render reference_render.c)
+target_link_libraries(reference_render PRIVATE lightgraph)
+target_compile_options(reference_render PRIVATE ${LG_WARNINGS})
+add_test(NAME write_binding_reference COMMAND reference_render ${LG_TEST_TMP}/binding_reference.bin)
+set_tests_properties(write_binding_reference PROPERTIES FIXTURES_SETUP binding_reference LABELS "python;rust")
+
+# Python: install the package into the project's venv against this build, then its pytest suite.
+add_test(NAME test_python_binding
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-python-binding.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(test_python_binding PROPERTIES LABELS "python" TIMEOUT 900
+  FIXTURES_REQUIRED binding_reference
+  ENVIRONMENT "LG_BINDING_REFERENCE=${LG_TEST_TMP}/binding_reference.bin;LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP}")
