@@ -11,6 +11,7 @@ DEBIAN_PACKAGES=(
   libopenimageio-dev openimageio-tools libopencolorio-dev libopenexr-dev libimath-dev
   libcmocka-dev abigail-tools libcli11-dev nlohmann-json3-dev
   python3-venv
+  libclang-dev
 )
 
 missing=()
@@ -38,4 +39,12 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
   .venv/bin/python -m pip install -q -r requirements.txt
   echo "$want" > "$stamp"
+fi
+
+# The Rust binding's crates (bindgen, pkg-config), fetched once so the tests build offline.
+CARGO=$(command -v cargo || echo "$HOME/.cargo/bin/cargo")
+if [ -x "$CARGO" ]; then
+  (cd bindings/rust && "$CARGO" fetch --locked --quiet)
+else
+  echo "install-deps: cargo not found: the Rust binding's tests need Rust (rustup)" >&2
 fi

@@ -11,3 +11,11 @@ add_test(NAME test_python_binding
 set_tests_properties(test_python_binding PROPERTIES LABELS "python" TIMEOUT 900
   FIXTURES_REQUIRED binding_reference
   ENVIRONMENT "LG_BINDING_REFERENCE=${LG_TEST_TMP}/binding_reference.bin;LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP}")
+
+# Rust: lightgraph-sys (bindgen from the installed header, linked through pkg-config) and the
+# safe lightgraph crate, against a staged install of this build.
+add_test(NAME test_rust_binding
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-rust-binding.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(test_rust_binding PROPERTIES LABELS "rust" TIMEOUT 1200
+  FIXTURES_REQUIRED binding_reference
+  ENVIRONMENT "LG_BINDING_REFERENCE=${LG_TEST_TMP}/binding_reference.bin;LG_TEST_DATA=${LG_TEST_DATA}")
