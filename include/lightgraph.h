@@ -240,6 +240,24 @@ LG_API lg_status lg_volume_active_voxels(const lg_volume* volume, uint64_t* out)
 /* 1 if the volume has an emission grid with active voxels, else 0. Since 0.1. */
 LG_API lg_status lg_volume_has_emission(const lg_volume* volume, int32_t* out);
 
+/* The density grid's index lattice: the inclusive minimum and the dimensions of the box of its
+ * active voxels (all zero for an empty volume), and the affine map from index space to world,
+ * row-major 4x4 (world = M (i, j, k, 1)^T; voxel centres are at integer indices). Any output
+ * may be NULL. Since 0.1. */
+LG_API lg_status lg_volume_index_box(const lg_volume* volume, int32_t index_min[3], int32_t dims[3],
+                                     double index_to_world[16]);
+
+/* Copies raw values of a grid (before any shading multiplier) over the index box
+ * [index_min, index_min + dims) of the density lattice into `out`, x fastest:
+ * out[i + dims[0] * (j + dims[1] * k)] is voxel index_min + (i, j, k). `grid` is "density" or
+ * "emission" (read at the density voxel centres; zeros when the volume has none).
+ * `out_count` must equal dims[0] * dims[1] * dims[2]. Lets tools such as reference path tracers
+ * see exactly the values we render.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, unknown grid, non-positive dims, a count that
+ *   does not match or is above 2^31 values). Since 0.1. */
+LG_API lg_status lg_volume_copy_dense(const lg_volume* volume, const char* grid, const int32_t index_min[3],
+                                      const int32_t dims[3], float* out, size_t out_count);
+
 /* --- Inspecting a VDB file without opening a volume ------------------------------------ */
 
 typedef struct lg_vdb_info lg_vdb_info;

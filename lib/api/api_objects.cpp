@@ -1,5 +1,7 @@
 // Entry points that create the immutable objects: volumes, lights, scenes, cameras.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "api/handles.h"
 #include "core/math.h"
@@ -149,6 +151,47 @@ lg_status lg_volume_has_emission(const lg_volume* volume, int32_t* out) {
         require(volume, "volume");
         require(out, "out");
         *out = volume->volume->hasEmission() ? 1 : 0;
+    });
+}
+
+lg_status lg_volume_index_box(const lg_volume* volume, int32_t index_min[3], int32_t dims[3],
+                              double index_to_world[16]) {
+    return guard(__func__, [&] {
+        require(volume, "volume");
+        const lg::IndexBox box = lg::indexBox(*volume->volume);
+        if (index_min) std::copy(box.min, box.min + 3, index_min);
+        if (dims) std::copy(box.dims, box.dims + 3, dims);
+        if (index_to_world) std::copy(box.indexToWorld, box.indexToWorld + 16, index_to_world);
+    });
+}
+
+lg_status lg_volume_copy_dense(const lg_volume* volume, const char* grid, const int32_t index_min[3],
+                               const int32_t dims[3], float* out, size_t out_count) {
+    return guard(__func__, [&] {
+        require(volume, "volume");
+        require(grid, "grid");
+        require(index_min, "index_min");
+        require(dims, "dims");
+        require(out, "out");
+        const std::string name = grid;
+        if (name != "density" && name != "emission")
+            lg::fail(lg::Status::InvalidArgument, "grid '" + name + "' is neither 'density' nor 'emission'");
+        uint64_t count = 1;
+        for (int a = 0; a < 3; ++a) {
+            if (dims[a] <= 0)
+                lg::fail(lg::Status::InvalidArgument, "dims[" + std::to_string(a) + "] = " +
+                                                          std::to_string(dims[a]) + " is not positive");
+            if (int64_t(index_min[a]) + dims[a] > INT32_MAX)
+                lg::fail(lg::Status::InvalidArgument, "the box leaves the 32-bit index range");
+            count *= uint64_t(dims[a]);
+        }
+        if (count > (uint64_t(1) << 31))
+            lg::fail(lg::Status::InvalidArgument, "a dense box of " + std::to_string(count) +
+                                                      " values is above the 2^31 limit");
+        if (count != out_count)
+            lg::fail(lg::Status::InvalidArgument, "out_count is " + std::to_string(out_count) + ", the box holds " +
+                                                      std::to_string(count) + " values");
+        lg::copyDense(*volume->volume, name == "emission", index_min, dims, out);
     });
 }
 

@@ -2,6 +2,7 @@
 // and file inspection. Every failure becomes an lg::Error naming the file and grid at fault.
 #include "volume/volume.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -253,6 +254,51 @@ std::shared_ptr<const Volume> createDenseVolume(const float* density, const floa
         emissionGrid->setName("temperature");  // the default emission grid name of openVolume
     }
     return std::make_shared<Volume>(finishGrids(densityGrid, emissionGrid), std::move(description));
+}
+
+IndexBox indexBox(const Volume& volume) {
+    IndexBox box;
+    const auto& density = *volume.grids().density;
+    const openvdb::CoordBBox active = density.evalActiveVoxelBoundingBox();
+    if (!volume.empty() && !active.empty()) {
+        for (int a = 0; a < 3; ++a) {
+            box.min[a] = active.min()[a];
+            box.dims[a] = active.dim()[a];
+        }
+    }
+    // OpenVDB maps row vectors (p' = p * M); ours is the column-vector form, hence transposed.
+    const openvdb::Mat4d m = density.transform().baseMap()->getAffineMap()->getMat4();
+    for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 4; ++col) box.indexToWorld[4 * row + col] = m(col, row);
+    return box;
+}
+
+void copyDense(const Volume& volume, bool emission, const int32_t min[3], const int32_t dims[3], float* out) {
+    const VolumeGrids& grids = volume.grids();
+    const size_t nx = size_t(dims[0]), ny = size_t(dims[1]), nz = size_t(dims[2]);
+    if (emission && !grids.emission) {
+        std::fill(out, out + nx * ny * nz, 0.0f);
+        return;
+    }
+    const openvdb::FloatGrid& grid = emission ? *grids.emission : *grids.density;
+    const openvdb::CoordBBox box(openvdb::Coord(min[0], min[1], min[2]),
+                                 openvdb::Coord(min[0] + dims[0] - 1, min[1] + dims[1] - 1, min[2] + dims[2] - 1));
+    if (!emission || grids.emissionSharesIndexSpace) {
+        openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(box, out);
+        openvdb::tools::copyToDense(grid, dense);
+        return;
+    }
+    // An emission grid on another lattice: trilinear at the density voxel centres.
+    const auto& from = grids.density->transform();
+    const auto& to = grid.transform();
+    auto accessor = grid.getConstAccessor();
+    for (size_t k = 0; k < nz; ++k)
+        for (size_t j = 0; j < ny; ++j)
+            for (size_t i = 0; i < nx; ++i) {
+                const openvdb::Vec3d ijk(double(min[0]) + double(i), double(min[1]) + double(j), double(min[2]) + double(k));
+                const openvdb::Vec3d u = to.worldToIndex(from.indexToWorld(ijk));
+                out[i + nx * (j + ny * k)] = openvdb::tools::BoxSampler::sample(accessor, u);
+            }
 }
 
 void writeVolume(const Volume& volume, const std::string& path) {

@@ -57,6 +57,20 @@ std::shared_ptr<const Volume> createDenseVolume(const float* density, const floa
                                                 int nx, int ny, int nz, double voxelSize,
                                                 Vec3 origin, std::string description);
 
+// The density grid's index lattice: the box of its active voxels (inclusive minimum and
+// dimensions; all zero when empty) and the affine index-to-world map, row-major 4x4.
+struct IndexBox {
+    int32_t min[3] = {0, 0, 0};
+    int32_t dims[3] = {0, 0, 0};
+    double indexToWorld[16] = {};
+};
+IndexBox indexBox(const Volume& volume);
+
+// Copies raw grid values (before any shading multiplier) at the density index box
+// [min, min + dims) into an x-fastest array of dims[0]*dims[1]*dims[2] floats. With
+// `emission`, the emission grid is read at the density voxel centres (0 without emission).
+void copyDense(const Volume& volume, bool emission, const int32_t min[3], const int32_t dims[3], float* out);
+
 // Writes the density (and emission) grids to an OpenVDB file. Throws Io.
 void writeVolume(const Volume& volume, const std::string& path);
 

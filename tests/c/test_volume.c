@@ -263,6 +263,58 @@ static void procedural_cloud_is_deterministic(void** state) {
     lg_volume_release(c);
 }
 
+/* The dense export returns exactly what went in, on the documented lattice. */
+static void dense_export_round_trips(void** state) {
+    enum { NX = 5, NY = 3, NZ = 4 };
+    float density[NX * NY * NZ] = {0}, emission[NX * NY * NZ] = {0}, back[NX * NY * NZ];
+    const double origin[3] = {1, -2, 0.5};
+    int32_t lo[3], dims[3];
+    double m[16];
+    lg_volume* volume = NULL;
+    int n;
+    (void)state;
+    for (n = 0; n < NX * NY * NZ; ++n) {
+        density[n] = (n % 7 == 0) ? 0.0f : 0.25f * (float)n; /* asymmetric, with holes */
+        emission[n] = (float)(n % 5);
+    }
+    density[0] = 0.0f;
+    LG_CHECK(lg_volume_create_dense(ctx, density, emission, NX, NY, NZ, 0.5, origin, &volume));
+    LG_CHECK(lg_volume_index_box(volume, lo, dims, m));
+    /* Voxel 0 is empty, so the active box still starts at index 0 only where another voxel is. */
+    assert_int_equal(lo[0], 0);
+    assert_int_equal(dims[0], NX);
+    assert_int_equal(dims[1], NY);
+    assert_int_equal(dims[2], NZ);
+    /* index -> world: scale 0.5, translate origin. */
+    assert_true(fabs(m[0] - 0.5) < 1e-12 && fabs(m[5] - 0.5) < 1e-12 && fabs(m[10] - 0.5) < 1e-12);
+    assert_true(fabs(m[3] - 1) < 1e-12 && fabs(m[7] + 2) < 1e-12 && fabs(m[11] - 0.5) < 1e-12);
+    assert_true(m[1] == 0 && m[12] == 0 && m[15] == 1);
+    {
+        const int32_t zero[3] = {0, 0, 0}, full[3] = {NX, NY, NZ};
+        LG_CHECK(lg_volume_copy_dense(volume, "density", zero, full, back, NX * NY * NZ));
+        assert_memory_equal(back, density, sizeof density);
+        LG_CHECK(lg_volume_copy_dense(volume, "emission", zero, full, back, NX * NY * NZ));
+        assert_memory_equal(back, emission, sizeof emission);
+    }
+    {
+        /* A box reaching outside the grid reads the background (0). */
+        const int32_t before[3] = {-1, 0, 0}, one[3] = {2, 1, 1};
+        float two[2] = {-1, -1};
+        LG_CHECK(lg_volume_copy_dense(volume, "density", before, one, two, 2));
+        assert_true(two[0] == 0.0f && two[1] == density[0]);
+        LG_EXPECT_ERROR(lg_volume_copy_dense(volume, "temperature", before, one, two, 2), LG_ERROR_INVALID_ARGUMENT,
+                        "temperature");
+        LG_EXPECT_ERROR(lg_volume_copy_dense(volume, "density", before, one, two, 3), LG_ERROR_INVALID_ARGUMENT,
+                        "out_count");
+    }
+    {
+        const int32_t at[3] = {0, 0, 0}, bad[3] = {2, 0, 1}, huge[3] = {65536, 65536, 2};
+        LG_EXPECT_ERROR(lg_volume_copy_dense(volume, "density", at, bad, back, 0), LG_ERROR_INVALID_ARGUMENT, "dims[1]");
+        LG_EXPECT_ERROR(lg_volume_copy_dense(volume, "density", at, huge, back, 0), LG_ERROR_INVALID_ARGUMENT, "2^31");
+    }
+    lg_volume_release(volume);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(opens_mantaflow_plume),
@@ -274,6 +326,7 @@ int main(void) {
         cmocka_unit_test(dense_volume_refuses_bad_input),
         cmocka_unit_test(empty_volume_renders_transparent),
         cmocka_unit_test(procedural_cloud_is_deterministic),
+        cmocka_unit_test(dense_export_round_trips),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }

@@ -21,6 +21,19 @@ def test_dense_volumes_are_indexed_x_y_z(context):
     assert not volume.has_emission
 
 
+def test_dense_export_returns_the_input_on_its_lattice(context):
+    density = np.random.default_rng(1).uniform(0.1, 1, size=(5, 3, 4)).astype(np.float32)
+    density[0, :, :] = 0  # the active box then starts at x index 1
+    volume = lg.Volume.from_dense(density, 0.25, (1, 2, 3), emission=density * 2, context=context)
+    lo, dims, matrix = volume.index_box()
+    assert lo == (1, 0, 0) and dims == (4, 3, 4)
+    assert np.allclose(matrix, [[0.25, 0, 0, 1], [0, 0.25, 0, 2], [0, 0, 0.25, 3], [0, 0, 0, 1]])
+    assert np.array_equal(volume.to_dense(), density[1:])
+    assert np.array_equal(volume.to_dense("emission", (0, 0, 0), (5, 3, 4)), density * 2)
+    with pytest.raises(lg.InvalidArgumentError, match="neither"):
+        volume.to_dense("temperature")
+
+
 def test_dense_input_in_fortran_order_is_not_copied_on_the_python_side():
     from lightgraph.scene import _dense
 

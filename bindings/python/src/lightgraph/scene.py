@@ -100,6 +100,29 @@ class Volume(Handle):
         check(lib.lg_volume_active_voxels(self.cdata, out))
         return int(out[0])
 
+    def index_box(self) -> Tuple[Tuple[int, int, int], Tuple[int, int, int], np.ndarray]:
+        """(index_min, dims, index_to_world): the box of the active density voxels on the grid's
+        index lattice and the 4x4 affine map from index space (voxel centres at integers) to world."""
+        lo, dims, matrix = ffi.new("int32_t[3]"), ffi.new("int32_t[3]"), ffi.new("double[16]")
+        check(lib.lg_volume_index_box(self.cdata, lo, dims, matrix))
+        return (lo[0], lo[1], lo[2]), (dims[0], dims[1], dims[2]), np.array(list(matrix)).reshape(4, 4)
+
+    def to_dense(self, grid: str = "density", index_min: Optional[Sequence[int]] = None,
+                 dims: Optional[Sequence[int]] = None) -> np.ndarray:
+        """Raw values of "density" or "emission" (at the density voxel centres) over an index box
+        (default: the active density box) as an array indexed [x, y, z]."""
+        box_min, box_dims, _ = self.index_box()
+        lo = tuple(index_min) if index_min is not None else box_min
+        size = tuple(dims) if dims is not None else box_dims
+        if len(lo) != 3 or len(size) != 3:
+            raise InvalidArgumentError("index_min and dims take three integers")
+        if min(size) <= 0:
+            raise InvalidArgumentError(f"dims {size} must be positive (an empty volume has no box)")
+        out = np.empty(size, dtype=np.float32, order="F")  # x fastest, as the library writes
+        check(lib.lg_volume_copy_dense(self.cdata, grid.encode(), ffi.new("int32_t[3]", lo),
+                                       ffi.new("int32_t[3]", size), float_pointer(out), out.size))
+        return out
+
     @property
     def has_emission(self) -> bool:
         out = ffi.new("int32_t*")

@@ -148,6 +148,23 @@ impl Volume {
         Ok(out)
     }
 
+    /// (index_min, dims, index_to_world): the active density voxels' box on the grid's index
+    /// lattice and the row-major 4x4 affine map from index space to world.
+    pub fn index_box(&self) -> Result<([i32; 3], [i32; 3], [f64; 16])> {
+        let (mut lo, mut dims, mut matrix) = ([0i32; 3], [0i32; 3], [0.0f64; 16]);
+        check(unsafe { sys::lg_volume_index_box(self.raw, lo.as_mut_ptr(), dims.as_mut_ptr(), matrix.as_mut_ptr()) })?;
+        Ok((lo, dims, matrix))
+    }
+
+    /// Raw values of `grid` ("density" or "emission") over the index box [min, min + dims),
+    /// x fastest, into `out` (exactly dims[0] * dims[1] * dims[2] values).
+    pub fn copy_dense(&self, grid: &str, index_min: [i32; 3], dims: [i32; 3], out: &mut [f32]) -> Result<()> {
+        let grid = c_string(grid, "grid")?;
+        check(unsafe {
+            sys::lg_volume_copy_dense(self.raw, grid.as_ptr(), index_min.as_ptr(), dims.as_ptr(), out.as_mut_ptr(), out.len())
+        })
+    }
+
     pub fn has_emission(&self) -> Result<bool> {
         let mut out = 0;
         check(unsafe { sys::lg_volume_has_emission(self.raw, &mut out) })?;

@@ -70,6 +70,14 @@ fn dense_volumes_check_their_sizes_and_layout() {
                Status::InvalidArgument);
     assert_eq!(Volume::from_dense(&ctx, &density, None, [6, -3, 2], 0.5, [0.0; 3]).unwrap_err().status(),
                Status::InvalidArgument);
+    let (index_min, index_dims, matrix) = volume.index_box().unwrap();
+    assert_eq!((index_min, index_dims), ([1, 0, 0], [5, 3, 2]));
+    assert_eq!((matrix[0], matrix[3], matrix[7], matrix[11]), (0.5, 1.0, 2.0, 3.0));
+    let mut back = vec![-1.0f32; nx * ny * nz];
+    volume.copy_dense("density", [0, 0, 0], [6, 3, 2], &mut back).unwrap();
+    assert_eq!(back, density);
+    assert_eq!(volume.copy_dense("density", [0, 0, 0], [6, 3, 2], &mut back[1..]).unwrap_err().status(),
+               Status::InvalidArgument);
     let mut bad = density.clone();
     bad[0] = f32::INFINITY;
     assert_eq!(Volume::from_dense(&ctx, &bad, None, [6, 3, 2], 0.5, [0.0; 3]).unwrap_err().status(),
