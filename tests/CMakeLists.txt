@@ -12,9 +12,11 @@ add_test(NAME write_vdb_fixtures COMMAND make_vdb_fixtures ${LG_FIXTURE_DIR})
 set_tests_properties(make_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_dir LABELS "c")
 set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures FIXTURES_REQUIRED vdb_dir LABELS "c")
 
+set(LG_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
 add_subdirectory(c)
 add_subdirectory(internal)
 add_subdirectory(bindings)
+add_subdirectory(reference)
 
 # The header compiles as C99 and as C++17, pedantic and warning-free.
 add_library(header_check OBJECT header/header_c99.c header/header_cxx17.cpp)
@@ -27,7 +29,6 @@ add_test(NAME abi_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-abi.sh ${PRO
 set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
 
 # The command line, driven from pytest in the project's venv (scripts/install-deps.sh makes it).
-set(LG_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
 add_test(NAME test_cli COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900
   ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA}")

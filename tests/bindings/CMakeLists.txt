@@ -5,11 +5,16 @@ target_compile_options(reference_render PRIVATE ${LG_WARNINGS})
 add_test(NAME write_binding_reference COMMAND reference_render ${LG_TEST_TMP}/binding_reference.bin)
 set_tests_properties(write_binding_reference PROPERTIES FIXTURES_SETUP binding_reference LABELS "python;rust")
 
-# Python: install the package into the project's venv against this build, then its pytest suite.
+# Python: install the package into the project's venv against this build, then its pytest suite
+# (run from its directory, so `import lightgraph` is the installed package).
+add_test(NAME install_python_binding
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/install-python-binding.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_python_binding PROPERTIES FIXTURES_SETUP python_binding LABELS "python;reference")
 add_test(NAME test_python_binding
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-python-binding.sh ${PROJECT_BINARY_DIR})
+  COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider .
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/bindings/python/tests)
 set_tests_properties(test_python_binding PROPERTIES LABELS "python" TIMEOUT 900
-  FIXTURES_REQUIRED binding_reference
+  FIXTURES_REQUIRED "binding_reference;python_binding"
   ENVIRONMENT "LG_BINDING_REFERENCE=${LG_TEST_TMP}/binding_reference.bin;LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP}")
 
 # Rust: lightgraph-sys (bindgen from the installed header, linked through pkg-config) and the

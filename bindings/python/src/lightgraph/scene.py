@@ -171,6 +171,7 @@ class Light(Handle):
             ctx.call(lib.lg_light_create, ctx.cdata, type.encode(), p, out)
         super().__init__(out[0], lib.lg_light_release)
         self.type = type
+        self.params = dict(params)  # as given; what converters (lightgraph.mitsuba) read
 
 
 def DistantLight(**params: Any) -> Light:
@@ -201,6 +202,7 @@ class Scene(Handle):
         super().__init__(out[0], lib.lg_scene_release)
         self.volume = volume
         self.lights = tuple(lights)
+        self.shading = dict(shading)
 
 
 class Camera(Handle):
@@ -213,3 +215,4 @@ class Camera(Handle):
         with lg_params("camera", params) as p:
             ctx.call(lib.lg_camera_create, ctx.cdata, p, out)
         super().__init__(out[0], lib.lg_camera_release)
+        self.params = dict(params)
