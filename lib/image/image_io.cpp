@@ -183,6 +183,13 @@ RgbImage readRgbImage(const std::string& path) {
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         fail(Status::Format, "image '" + path + "' has no pixels");
+    // A volume (OIIO reads OpenVDB files as 3-D images) is not a lat-long map; reading one as 2-D
+    // would also overrun the buffer below.
+    if (spec.depth > 1 || std::string(in->format_name()) == "openvdb")
+        fail(Status::Format, "'" + path + "' is a volume (" + std::string(in->format_name()) + ", depth " +
+                                 std::to_string(spec.depth) + "), not a 2-D image");
+    if (spec.nchannels > 64)
+        fail(Status::Format, "image '" + path + "' has " + std::to_string(spec.nchannels) + " channels");
     if (double(spec.width) * spec.height > 1e9)
         fail(Status::Format, "image '" + path + "' is too large");
     std::vector<float> all(size_t(spec.width) * spec.height * spec.nchannels);

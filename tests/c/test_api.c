@@ -127,6 +127,19 @@ static void lights_and_cameras_validate(void** state) {
     p = test_params();
     LG_CHECK(lg_params_set_string(p, "map", "/nonexistent/sky.exr"));
     LG_EXPECT_ERROR(lg_light_create(ctx, "environment", p, &light), LG_ERROR_IO, "sky.exr");
+    {
+        /* Regression: OpenImageIO reads a .vdb as a 3-D image; reading it as a map overran the
+         * pixel buffer (heap corruption, abort). It is now refused as a volume. */
+        char vdb[1024];
+        const char* dir = getenv("LG_TEST_DATA");
+        FILE* f;
+        snprintf(vdb, sizeof vdb, "%s/plume_f050.vdb", dir ? dir : ".");
+        if ((f = fopen(vdb, "rb")) != NULL) {
+            fclose(f);
+            LG_CHECK(lg_params_set_string(p, "map", vdb));
+            LG_EXPECT_ERROR(lg_light_create(ctx, "environment", p, &light), LG_ERROR_FORMAT, "is a volume");
+        }
+    }
     LG_CHECK(lg_params_set_int(p, "samples", 0));
     LG_CHECK(lg_params_set_string(p, "map", ""));
     LG_EXPECT_ERROR(lg_light_create(ctx, "environment", p, &light), LG_ERROR_INVALID_ARGUMENT, "'samples'");

@@ -85,10 +85,14 @@ def test_mantaflow_plume_under_sun_and_sky():
     compare(scene, camera, spp=256)
 
 
-def test_the_converter_refuses_what_it_cannot_represent():
+def test_the_converter_refuses_what_it_cannot_represent(tmp_path):
     volume = lg.Volume.procedural("cloud", resolution=16)
     camera = lg.Camera(position=(0, 0, 4), look_at=(0, 0, 0))
     with pytest.raises(lg.UnsupportedError, match="shadow_density_scale"):
         lgmi.scene_dict(lg.Scene(volume, [], shadow_density_scale=0.5), camera, 8, 8)
     with pytest.raises(lg.UnsupportedError, match="environment maps"):
-        lgmi.scene_dict(lg.Scene(volume, [lg.EnvironmentLight(map=str(data_file("plume_f050.vdb")))]), camera, 8, 8)
+        sky = tmp_path / "sky.exr"
+        lg.write_image(sky, {"beauty": np.ones((8, 16, 4), dtype=np.float32)})
+        lgmi.scene_dict(lg.Scene(volume, [lg.EnvironmentLight(map=str(sky))]), camera, 8, 8)
+    with pytest.raises(lg.UnsupportedError, match="emission"):
+        lgmi.scene_dict(lg.Scene(lg.Volume.open(data_file("fire_f040.vdb")), [], emission_scale=1.0), camera, 8, 8)
