@@ -4,7 +4,7 @@ BUILD_TYPE ?= Release
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test install bench test-asan test-tsan fuzz clean
+.PHONY: all deps configure build demo test install bench bench-trade test-asan test-tsan fuzz clean
 
 all: build
 
@@ -31,6 +31,11 @@ install: build
 bench: deps build
 	bench/render_vs_vdb_render.sh $(BUILD_DIR)
 	bench/multiple_scattering.sh $(BUILD_DIR)
+
+# The speed-accuracy trade against Mitsuba 3 (docs/trade.md; about 15 minutes, references cached).
+bench-trade: deps build
+	scripts/install-python-binding.sh $(BUILD_DIR)
+	.venv/bin/python bench/trade/trade.py
 
 # The C test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on).
 test-asan: deps

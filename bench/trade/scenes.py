@@ -1,0 +1,95 @@
+"""The scenes of the speed-accuracy study (those of examples/scenes, emission off: Mitsuba's
+heterogeneous medium has no volume emission), and the path-traced references, cached on disk."""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, Tuple
+
+import numpy as np
+
+import lightgraph as lg
+from lightgraph import mitsuba as lgmi
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = Path(os.environ.get("LG_TEST_DATA", ROOT.parent / "shared" / "data"))
+
+
+@dataclass
+class Study:
+    name: str
+    size: Tuple[int, int]
+    build: Callable[[lg.Context], Tuple[lg.Scene, lg.Camera]]
+
+
+def cloud(ctx):
+    volume = lg.Volume.procedural("cloud", resolution=128, context=ctx)
+    lights = [lg.DistantLight(direction=(0.6, -0.55, -0.45), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx),
+              lg.EnvironmentLight(color=(0.35, 0.5, 0.8), intensity=0.35, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, density_scale=8.0, context=ctx)
+    return scene, lg.Camera(position=(0.0, 0.35, 4.6), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
+def plume(ctx):
+    volume = lg.Volume.open(DATA / "plume_f050.vdb", context=ctx)
+    lights = [lg.DistantLight(direction=(-0.7, 0.4, -0.6), color=(1.0, 0.92, 0.8), intensity=6.0, context=ctx),
+              lg.EnvironmentLight(color=(0.3, 0.4, 0.55), intensity=0.3, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, density_scale=20.0, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.3, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def fire(ctx):
+    volume = lg.Volume.open(DATA / "fire_f040.vdb", emission_grid="flame", context=ctx)
+    lights = [lg.DistantLight(direction=(0.5, 0.6, -0.6), color=(1.0, 0.92, 0.8), intensity=4.0, context=ctx),
+              lg.EnvironmentLight(color=(0.25, 0.3, 0.4), intensity=0.4, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, density_scale=15.0, emission_scale=0.0, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def studies(scale: float = 1.0) -> Dict[str, Study]:
+    def size(w, h):
+        return max(8, round(w * scale)), max(8, round(h * scale))
+
+    return {"cloud": Study("cloud", size(320, 180), cloud),
+            "plume": Study("plume", size(216, 288), plume),
+            "fire": Study("fire", size(216, 288), fire)}
+
+
+def reference(study: Study, scene, camera, spp: int, max_depth: int, cache: Path) -> Dict[str, np.ndarray]:
+    """A Mitsuba reference as two independent halves of spp/2 each, cached by its settings:
+    {"mean", "variance" (per-pixel variance of the mean), "seconds"}."""
+    w, h = study.size
+    key = f"{study.name}_{w}x{h}_spp{spp}_depth{max_depth}_{lg.__version__}"
+    path = cache / f"{key}.npz"
+    if path.is_file():
+        data = np.load(path)
+        return {k: data[k] for k in data.files}
+    halves, start = [], time.perf_counter()
+    for seed in (1001, 1002):
+        halves.append(lgmi.render(scene, camera, w, h, spp=spp // 2, max_depth=max_depth, seed=seed))
+    seconds = time.perf_counter() - start
+    mean = 0.5 * (halves[0] + halves[1])
+    variance = 0.25 * (halves[0] - halves[1]) ** 2  # unbiased per pixel: var of the mean of two
+    cache.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, mean=mean, variance=variance, seconds=np.array(seconds))
+    (cache / f"{key}.json").write_text(json.dumps({"spp": spp, "max_depth": max_depth, "seconds": seconds}))
+    return {"mean": mean, "variance": variance, "seconds": np.array(seconds)}
+
+
+def error(image: np.ndarray, ref: Dict[str, np.ndarray], mask: np.ndarray | None = None) -> float:
+    """Relative RMSE of `image` against the reference, with the reference's own noise removed
+    (E|x - r|^2 = |x - truth|^2 + var(r) for x independent of r)."""
+    diff2 = (image - ref["mean"]) ** 2 - ref["variance"]
+    mean = ref["mean"]
+    if mask is not None:
+        diff2, mean = diff2[mask], mean[mask]
+    return float(np.sqrt(max(diff2.mean(), 0.0)) / max(mean.mean(), 1e-30))
+
+
+def noise_floor(ref: Dict[str, np.ndarray], mask: np.ndarray | None = None) -> float:
+    """The reference's own relative RMSE (what the error above has removed)."""
+    var, mean = (ref["variance"], ref["mean"]) if mask is None else (ref["variance"][mask], ref["mean"][mask])
+    return float(np.sqrt(var.mean()) / max(mean.mean(), 1e-30))

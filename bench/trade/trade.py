@@ -1,0 +1,188 @@
+"""The speed-accuracy trade of LightGraph against Mitsuba 3 path tracing, on the procedural cloud,
+the Mantaflow plume and the Mantaflow fire (docs/trade.md has the results and how to read them).
+
+For each scene: a high-spp Mitsuba reference (full multiple scattering, and single scattering
+only; cached in bench/out/trade/cache, outside git); Mitsuba full multiple scattering over
+spp in {1, 4, 16, 64, 256}; ours over iterations λ in {1, 5, 25, 100, 500} and points per kernel
+k in {1, 2, 5} (our time = create-graph + bake + render, wall clock, same threads). Metrics:
+relative RMSE over the image and inside the volume (alpha > 0.01), with the reference's own noise
+removed; the ratio of mean energies; HDR-FLIP; single and multiple scattering separately. Output:
+docs/trade.md, docs/trade.png, bench/out/trade/results.json.
+
+    .venv/bin/python bench/trade/trade.py              # defaults: ≤ 15 minutes here, references included
+    .venv/bin/python bench/trade/trade.py --quick      # a smoke run (small images, few settings)
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+import lightgraph as lg
+from lightgraph import mitsuba as lgmi
+import scenes
+
+
+def flip(test: np.ndarray, reference: np.ndarray) -> float:
+    import flip_evaluator
+
+    _, mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
+                                         np.ascontiguousarray(test, dtype=np.float32), "HDR")
+    return float(mean)
+
+
+def metrics(image, ref, mask):
+    return {"error": scenes.error(image, ref), "error_inside": scenes.error(image, ref, mask),
+            "energy_ratio": float(image.mean() / ref["mean"].mean())}
+
+
+def equal_error_time(mitsuba_runs, target_error):
+    """Seconds Mitsuba needs for `target_error` (log-log interpolation of its runs; beyond the
+    last run, error ∝ time^-1/2)."""
+    points = sorted((r["seconds"], r["full"]["error"]) for r in mitsuba_runs if r["full"]["error"] > 0)
+    if not points:
+        return math.nan
+    for (t0, e0), (t1, e1) in zip(points, points[1:]):
+        if e1 <= target_error <= e0 and e0 > e1:
+            f = math.log(e0 / target_error) / math.log(e0 / e1)
+            return math.exp(math.log(t0) + f * math.log(t1 / t0))
+    t_last, e_last = points[-1]
+    if target_error < e_last:
+        return t_last * (e_last / target_error) ** 2
+    return points[0][0]  # our error is above Mitsuba's cheapest run
+
+
+def run_scene(ctx, study, args, cache):
+    scene, camera = study.build(ctx)
+    w, h = study.size
+    print(f"== {study.name} {w}x{h}", flush=True)
+    full = scenes.reference(study, scene, camera, args.ref_spp, -1, cache)
+    single = scenes.reference(study, scene, camera, args.ref_spp // 2, 2, cache)
+    ms_ref = {"mean": full["mean"] - single["mean"], "variance": full["variance"] + single["variance"]}
+    alpha = lg.render(scene, camera, w, h, aovs=("beauty",), samples=4, context=ctx)["beauty"][..., 3]
+    mask = np.broadcast_to((alpha > 0.01)[..., None], full["mean"].shape)
+    result = {"scene": study.name, "size": [w, h], "ref_spp": args.ref_spp,
+              "reference_seconds": float(full["seconds"]),
+              "reference_noise": scenes.noise_floor(full), "reference_noise_inside": scenes.noise_floor(full, mask),
+              "ms_fraction": float(ms_ref["mean"].mean() / full["mean"].mean()), "mitsuba": [], "ours": []}
+
+    for spp in args.spp:
+        start = time.perf_counter()
+        image = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7)
+        seconds = time.perf_counter() - start
+        run = {"spp": spp, "seconds": seconds, "full": metrics(image, full, mask),
+               "multiple": metrics(image - single["mean"], ms_ref, mask), "flip": flip(image, full["mean"])}
+        result["mitsuba"].append(run)
+        print(f"  mitsuba spp {spp:4d}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
+              f"(inside {run['full']['error_inside']:.4f})  FLIP {run['flip']:.4f}", flush=True)
+
+    for iterations in args.iterations:
+        start = time.perf_counter()
+        graph = lg.Graph(scene, iterations=iterations, context=ctx)
+        graph_seconds = time.perf_counter() - start
+        for k in args.kernel_points:
+            start = time.perf_counter()
+            msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx)
+            bake_seconds = time.perf_counter() - start
+            start = time.perf_counter()
+            images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
+                               samples=args.samples, context=ctx)
+            render_seconds = time.perf_counter() - start
+            beauty = images["beauty"][..., :3]
+            seconds = graph_seconds + bake_seconds + render_seconds
+            run = {"iterations": iterations, "points_per_kernel": k, "seconds": seconds,
+                   "graph_seconds": graph_seconds, "bake_seconds": bake_seconds, "render_seconds": render_seconds,
+                   "full": metrics(beauty, full, mask), "single": metrics(images["single"], single, mask),
+                   "multiple": metrics(images["multiple"], ms_ref, mask), "flip": flip(beauty, full["mean"])}
+            mitsuba_seconds = equal_error_time(result["mitsuba"], run["full"]["error"])
+            run["equal_error_speedup"] = mitsuba_seconds / seconds
+            result["ours"].append(run)
+            print(f"  ours λ {iterations:4d} k {k}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
+                  f"(inside {run['full']['error_inside']:.4f}; MS {run['multiple']['error']:.4f}, "
+                  f"MS energy x{run['multiple']['energy_ratio']:.3f})  FLIP {run['flip']:.4f}  "
+                  f"speedup {run['equal_error_speedup']:.2f}", flush=True)
+    return result
+
+
+def plot(results, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(results), figsize=(5 * len(results), 4.2), squeeze=False)
+    for ax, result in zip(axes[0], results):
+        m = result["mitsuba"]
+        ax.loglog([r["seconds"] for r in m], [r["full"]["error"] for r in m], "o-", color="black",
+                  label="Mitsuba volpath (spp 1…256)")
+        for r in m:
+            ax.annotate(str(r["spp"]), (r["seconds"], r["full"]["error"]), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+        for k, marker in zip(sorted({r["points_per_kernel"] for r in result["ours"]}), "s^Dv"):
+            runs = [r for r in result["ours"] if r["points_per_kernel"] == k]
+            ax.loglog([r["seconds"] for r in runs], [max(r["full"]["error"], 1e-4) for r in runs], marker + "--",
+                      label=f"LightGraph k={k} (λ {runs[0]['iterations']}…{runs[-1]['iterations']})")
+        ax.axhline(result["reference_noise"], color="grey", lw=0.8, ls=":", label="reference noise (removed)")
+        ax.set_title(f"{result['scene']} {result['size'][0]}×{result['size'][1]}")
+        ax.set_xlabel("seconds (2 threads)")
+        ax.set_ylabel("relative RMSE of the full image")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def table(results, args):
+    lines = [f"Generated by `bench/trade/trade.py` ({'quick' if args.quick else 'default'} settings) with "
+             f"liblightgraph {lg.__version__}; plot: `docs/trade.png`. Errors are relative RMSE against the "
+             "Mitsuba reference with its own noise removed; `inside` is over pixels with alpha > 0.01.", ""]
+    for result in results:
+        lines += [f"### {result['scene']} ({result['size'][0]}×{result['size'][1]}, reference {result['ref_spp']} spp "
+                  f"in {result['reference_seconds']:.0f} s, its noise {result['reference_noise']:.3f}; multiple "
+                  f"scattering is {100 * result['ms_fraction']:.0f}% of the energy)", "",
+                  "| renderer | setting | seconds | error | inside | energy ratio | FLIP | SS error | MS error | MS energy ratio | equal-error speedup |",
+                  "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+        for r in result["mitsuba"]:
+            lines.append(f"| Mitsuba | {r['spp']} spp | {r['seconds']:.2f} | {r['full']['error']:.4f} | "
+                         f"{r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | {r['flip']:.4f} | – | "
+                         f"{r['multiple']['error']:.4f} | {r['multiple']['energy_ratio']:.3f} | – |")
+        for r in result["ours"]:
+            lines.append(f"| LightGraph | λ={r['iterations']}, k={r['points_per_kernel']} | {r['seconds']:.2f} | "
+                         f"{r['full']['error']:.4f} | {r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | "
+                         f"{r['flip']:.4f} | {r['single']['error']:.4f} | {r['multiple']['error']:.4f} | "
+                         f"{r['multiple']['energy_ratio']:.3f} | {r['equal_error_speedup']:.2f} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="small images and few settings (a smoke test)")
+    parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire"])
+    parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
+    parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
+    args = parser.parse_args()
+    if args.quick:
+        args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = [1, 5], [2], [1, 4, 16], 64, 0.25
+    else:
+        args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = (
+            [1, 5, 25, 100, 500], [1, 2, 5], [1, 4, 16, 64, 256], 2048, 1.0)
+    args.samples = 4
+    ctx = lg.Context()
+    all_studies = scenes.studies(scale)
+    results = [run_scene(ctx, all_studies[name], args, args.out / "cache") for name in args.scenes]
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "results.json").write_text(json.dumps(results, indent=1))
+    stem = "trade-quick" if args.quick else "trade"
+    target = args.out if args.quick else args.docs
+    plot(results, target / f"{stem}.png")
+    (args.out / f"{stem}-table.md").write_text(table(results, args))
+    print(f"wrote {target / (stem + '.png')} and {args.out / (stem + '-table.md')}")
+
+
+if __name__ == "__main__":
+    main()
