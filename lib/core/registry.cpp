@@ -67,9 +67,9 @@ std::vector<ParamSpec> buildRegistry() {
                    "Emission-grid value mapped to ramp position 0."),
         floatParam("shading", "emission_temperature_max", 1.0, -kBig, kBig, false,
                    "Emission-grid value mapped to ramp position 1 (must exceed the minimum)."),
-        floatParam("shading", "scatter_scale", 1.0, 0, kBig, false,
-                   "Multiplier of multiple scattering read from the multiple-scattering grid "
-                   "(1 adds the grid's estimate as it is)."),
+        floatParam("shading", "scatter_scale", 2.4, 0, kBig, false,
+                   "Multiplier of multiple scattering read from the multiple-scattering grid (default "
+                   "fitted against a path tracer on the procedural cloud, docs/trade.md)."),
         float3Param("shading", "scatter_tint", {1, 1, 1}, 0, kBig,
                     "Per-channel multiplier of multiple scattering (the original's inverse scattering "
                     "tint in legacy mode)."),
@@ -77,7 +77,7 @@ std::vector<ParamSpec> buildRegistry() {
                     "How emission enters: 'per_length' (an emission coefficient per world length, as "
                     "Cycles) or 'opacity' (a radiance weighted by each step's opacity, as the original "
                     "LightGraph)."),
-        floatParam("shading", "scatter_mask_power", 0.25, 0, 16, false,
+        floatParam("shading", "scatter_mask_power", 1.0, 0, 16, false,
                    "Exponent p of the density mask clamp(density, 0, 1)^p that restores fine detail "
                    "in the coarse multiple-scattering grid; 0 disables the mask."),
 
@@ -100,8 +100,9 @@ std::vector<ParamSpec> buildRegistry() {
         intParam("graph", "growth_checks", 100, 1, 100000, "Times the spacing adapts during throwing."),
         floatParam("graph", "step", 3.0, 0.01, 1e4, false,
                    "Step, in density voxels, of edge marching and of vertex shadow rays."),
-        floatParam("graph", "scatter_density_scale", 0.35, 0, kBig, false,
-                   "Density multiplier of the medium light diffuses through (edges, vertex shadows)."),
+        floatParam("graph", "scatter_density_scale", 1.0, 0, kBig, false,
+                   "Density multiplier of the medium light diffuses through (edges, vertex shadows); "
+                   "1 is the physical medium (the original's 0.35 in legacy mode)."),
         floatParam("graph", "scatter_density_min", 0.025, 0, kBig, false,
                    "Minimum density along edges inside the volume's active region."),
         floatParam("graph", "path_cutoff", 1e-6, 0, 0.1, false,

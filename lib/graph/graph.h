@@ -31,7 +31,7 @@ struct GraphSettings {
     double growthPower = 0.17;
     int growthChecks = 100;
     double step = 3;                // edge and vertex-light shadow steps, in voxels
-    float scatterDensityScale = 0.35f;
+    float scatterDensityScale = 1.0f;
     float scatterDensityMin = 0.025f;
     int64_t pathCacheMegabytes = 1024;
     double pathCutoff = 1e-6;       // paths whose transmittance falls below this carry no light
