@@ -384,6 +384,31 @@ LG_API lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, doub
 LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3],
                                       double diffused[3]);
 
+/* --- Splitting a bake across processes (render farms) -----------------------------------
+ * A bake of λ iterations may be split into pieces: piece p builds its graph with parameters
+ * first_iteration = a_p and iterations = n_p, bakes it, and exports its per-iteration vertex
+ * results; lg_msg_from_vertices rasterises all pieces' iterations, in global iteration order,
+ * into one MSG that is bit-identical to baking the λ iterations at once with the same seeds and
+ * "msg" parameters. */
+
+/* The vertices of iteration `iteration` (0-based within this MSG) after diffusion: `count`
+ * vertices, positions as 3 doubles each (world), diffused light as 3 floats each. Call with
+ * NULL positions and diffused to learn count; otherwise both arrays hold 3 * count values.
+ * Baked and merged MSGs only (an MSG read from a file has no vertices). Since 0.1. */
+LG_API lg_status lg_msg_iteration_vertices(const lg_msg* msg, size_t iteration, size_t* count,
+                                           double* positions, float* diffused);
+
+/* Rasterises vertex results into an MSG for `scene` (the scene the pieces were baked for):
+ * `iteration_count` iterations, iteration i with counts[i] vertices, stored one after another in
+ * `positions` (3 doubles per vertex) and `diffused` (3 floats per vertex). Parameters: scope "msg"
+ * (grid_factor, points_per_kernel, ...; the kernel holds points_per_kernel x iteration_count
+ * points, as in lg_msg_bake). lg_msg_vertex_energy reports 0 received light for such an MSG.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, no iterations, absurd counts, non-finite
+ *   positions, negative or non-finite values); LG_ERROR_CANCELLED. Since 0.1. */
+LG_API lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene, size_t iteration_count,
+                                      const uint64_t* counts, const double* positions, const float* diffused,
+                                      const lg_params* params, lg_msg** out);
+
 /* What an MSG lookup returns at a world point x, for the scene the MSG belongs to:
  *  LG_MSG_RAW       M(x): the grid's diffused light, trilinear (an irradiance-like quantity,
  *                   albedo-weighted once, before the phase function).

@@ -30,5 +30,5 @@ set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
 
 # The command line, driven from pytest in the project's venv (scripts/install-deps.sh makes it).
 add_test(NAME test_cli COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900
+set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_REQUIRED python_binding
   ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA}")

@@ -1,9 +1,14 @@
 #include "commands.h"
 
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <vector>
+
+#include <unistd.h>
 
 #include "cli_support.h"
 #include "progress.h"
@@ -181,6 +186,27 @@ int runBake(const RenderOptions& options, const CommonOptions& common) {
     } catch (const Failure& f) {
         return report(f, "bake");
     }
+}
+
+int runRenderOnDask(const RenderOptions& options, const CommonOptions& common) {
+    if (!options.contactSheet.empty() || !options.graphDumpDir.empty()) {
+        std::fprintf(stderr, "lightgraph: --contact-sheet and --graph-dump are not available with --dask\n");
+        return 2;
+    }
+    const char* python = std::getenv("LIGHTGRAPH_PYTHON");
+    std::vector<std::string> args = {python && *python ? python : "python3", "-m", "lightgraph.farm", "render",
+                                     options.scenePath, "--dask", options.daskAddress};
+    if (!options.exrPath.empty()) args.insert(args.end(), {"-o", options.exrPath});
+    if (!options.previewPath.empty()) args.insert(args.end(), {"--preview", options.previewPath});
+    for (const std::string& o : options.overrides) args.insert(args.end(), {"--set", o});
+    if (common.quiet) args.push_back("-q");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    std::fprintf(stderr, "lightgraph: --dask needs the Python binding (bindings/python) with distributed: cannot run %s: %s\n",
+                 argv[0], std::strerror(errno));
+    return 1;
 }
 
 int runInfo(const std::string& path, const CommonOptions&) {

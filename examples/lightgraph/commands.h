@@ -17,7 +17,12 @@ struct RenderOptions {
     std::vector<std::string> overrides;
     std::string contactSheet;  // one PNG with beauty, single, multiple and emission side by side
     std::string graphDumpDir;  // PLY of every graph iteration (the original's -geoDump)
+    std::string daskAddress;   // render on a Dask cluster through the Python binding (lightgraph.farm)
 };
+
+// `render --dask ADDRESS`: hands the command over to `python -m lightgraph.farm` (the Python
+// binding's farm front end; interpreter $LIGHTGRAPH_PYTHON, else python3). Returns only on failure.
+int runRenderOnDask(const RenderOptions& options, const CommonOptions& common);
 
 int runRender(const RenderOptions& options, const CommonOptions& common);
 // Renders an already parsed scene (`where` names it in messages; paths resolve from baseDir).

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
     renderCommand->add_option("-o,--output", render.exrPath, "EXR with all AOVs (default: the scene's, else SCENE.exr)");
     renderCommand->add_option("--preview", render.previewPath, "Colour-managed preview (PNG/JPEG)");
     renderCommand->add_option("--set", render.overrides, "Override a scene value: KEY=VALUE, e.g. render.samples=16");
+    renderCommand->add_option("--dask", render.daskAddress,
+                              "Render on a Dask cluster (scheduler address) through the Python binding");
     renderCommand->add_option("--contact-sheet", render.contactSheet,
                               "Also write one PNG with beauty, single, multiple and emission side by side");
     addCommon(renderCommand);
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
         const int code = app.exit(e);
         return code == 0 ? 0 : 2;  // usage errors exit with 2
     }
-    if (*renderCommand) return runRender(render, common);
+    if (*renderCommand) return render.daskAddress.empty() ? runRender(render, common) : runRenderOnDask(render, common);
     if (*bakeCommand) return runBake(bake, common);
     if (*infoCommand) return runInfo(infoPath, common);
     if (*paramsCommand) return runParams(scope, format);

@@ -116,6 +116,73 @@ lg_status lg_msg_bake(lg_context* context, const lg_graph* graph, const lg_scene
     });
 }
 
+lg_status lg_msg_iteration_vertices(const lg_msg* msg, size_t iteration, size_t* count, double* positions,
+                                    float* diffused) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(count, "count");
+        const auto& v = msg->msg->vertices;
+        if (iteration >= v.size())
+            lg::fail(Status::InvalidArgument, "iteration " + std::to_string(iteration) + " is out of range (" +
+                                                  std::to_string(v.size()) + " iterations with vertices)");
+        const lg::VertexLight& it = v[iteration];
+        *count = it.positions.size();
+        if (positions)
+            for (size_t p = 0; p < it.positions.size(); ++p) {
+                positions[3 * p] = it.positions[p].x;
+                positions[3 * p + 1] = it.positions[p].y;
+                positions[3 * p + 2] = it.positions[p].z;
+            }
+        if (diffused)
+            for (size_t p = 0; p < it.diffused.size(); ++p) {
+                diffused[3 * p] = it.diffused[p].r;
+                diffused[3 * p + 1] = it.diffused[p].g;
+                diffused[3 * p + 2] = it.diffused[p].b;
+            }
+    });
+}
+
+lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene, size_t iteration_count,
+                               const uint64_t* counts, const double* positions, const float* diffused,
+                               const lg_params* params, lg_msg** out) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(scene, "scene");
+        require(counts, "counts");
+        require(out, "out");
+        if (iteration_count == 0 || iteration_count > 1000000)
+            lg::fail(Status::InvalidArgument, "iteration_count " + std::to_string(iteration_count) +
+                                                  " is outside [1, 1000000]");
+        uint64_t total = 0;
+        for (size_t i = 0; i < iteration_count; ++i) {
+            if (counts[i] > 100000)
+                lg::fail(Status::InvalidArgument, "counts[" + std::to_string(i) + "] = " + std::to_string(counts[i]) +
+                                                      " is above the 100000 points an iteration can have");
+            total += counts[i];
+        }
+        if (total > 0) {
+            require(positions, "positions");
+            require(diffused, "diffused");
+        }
+        const lg::BakeSettings settings = lg::BakeSettings::fromParams(lg::ParamReader(dictOf(params), LG_SCOPE_MSG));
+        context->context.checkMemory(double(total) * 48, "importing " + std::to_string(total) + " vertices");
+        std::vector<lg::VertexLight> vertices(iteration_count);
+        size_t offset = 0;
+        for (size_t i = 0; i < iteration_count; ++i) {
+            lg::VertexLight& v = vertices[i];
+            v.positions.resize(size_t(counts[i]));
+            v.diffused.resize(size_t(counts[i]));
+            for (size_t p = 0; p < size_t(counts[i]); ++p, ++offset) {
+                v.positions[p] = {positions[3 * offset], positions[3 * offset + 1], positions[3 * offset + 2]};
+                v.diffused[p] = {diffused[3 * offset], diffused[3 * offset + 1], diffused[3 * offset + 2]};
+            }
+        }
+        auto handle = std::make_unique<lg_msg>();
+        handle->msg = lg::msgFromVertices(context->context, scene->scene, std::move(vertices), settings);
+        *out = handle.release();
+    });
+}
+
 lg_status lg_msg_retain(lg_msg* msg) { return lg::api::retain(__func__, msg); }
 lg_status lg_msg_release(lg_msg* msg) { return lg::api::release(__func__, msg); }
 

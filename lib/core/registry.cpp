@@ -83,6 +83,9 @@ std::vector<ParamSpec> buildRegistry() {
 
         // --- graph: lg_graph_create (SPEC-lightgraph.md §2-3)
         intParam("graph", "iterations", 10, 1, 1000000, "Number of independent random graphs (lambda)."),
+        intParam("graph", "first_iteration", 0, 0, 1000000000,
+                 "Global index of the first iteration: a piece of a bake split across processes builds "
+                 "iterations first_iteration ... + iterations - 1 exactly as a whole bake would."),
         intParam("graph", "seed", 0, 0, kMaxInt, "Seed of point throwing."),
         intParam("graph", "points", 750, 2, 100000, "Target number of vertices per graph."),
         intParam("graph", "max_edges", 12, 1, 256, "Maximum edges per vertex (nearest first)."),

@@ -21,6 +21,7 @@ class ParamReader;
 // SPEC-lightgraph.md §2–3 constants, as parameters (scope "graph").
 struct GraphSettings {
     int iterations = 10;
+    int64_t firstIteration = 0;   // global index of iteration 0: a piece of a bake split across processes
     uint32_t seed = 0;
     int points = 750;             // target vertices per iteration
     int maxEdges = 12;            // per vertex

@@ -19,6 +19,7 @@ namespace lg {
 GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     GraphSettings s;
     s.iterations = int(p.getInt("iterations"));
+    s.firstIteration = p.getInt("first_iteration");
     s.seed = uint32_t(p.getInt("seed"));
     s.points = int(p.getInt("points"));
     s.maxEdges = int(p.getInt("max_edges"));
@@ -332,7 +333,9 @@ std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr
             for (int i = range.begin(); i != range.end(); ++i) {
                 if (progress.cancelled()) return;
                 double* s = &seconds[size_t(i) * 3];
-                builder.build(graph->iterations[size_t(i)], uint64_t(i), progress, s[0], s[1], s[2]);
+                // Keyed by the global index, so a piece of a split bake equals the same iterations of a whole one.
+                builder.build(graph->iterations[size_t(i)], uint64_t(settings.firstIteration + i), progress, s[0], s[1],
+                              s[2]);
             }
         });
     });

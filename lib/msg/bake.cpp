@@ -197,63 +197,19 @@ void checkCompatible(const Scene& graphScene, const Scene& lights) {
              "absorption or scattering; build a new graph for it");
 }
 
-}  // namespace
-
-std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
-                                   const BakeSettings& settings) {
-    using clock = std::chrono::steady_clock;
-    checkCompatible(*graph.scene, *lights);
-    const int iterations = int(graph.iterations.size());
-    std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
-    std::vector<double> seconds(size_t(iterations) * 2, 0.0);
-    size_t totalPoints = 0;
-    for (const GraphIteration& it : graph.iterations) totalPoints += it.points.size();
-    const Volume& bakeVolume = *lights->volume;
-    const double msgVoxels = double(bakeVolume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
-    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
-                        "baking " + std::to_string(totalPoints) + " graph vertices");
-    // Units: one per vertex lit, one per vertex diffused, and the rasterisation as one pass.
-    Progress progress(context, "bake", 2 * uint64_t(totalPoints) + 1);
-
-    // Lighting and diffusion, per iteration in parallel; each keyed by (seed, iteration, vertex).
-    context.run([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, iterations), [&](const tbb::blocked_range<int>& range) {
-            VertexLighter lighter(*lights, graph.settings, settings);
-            DijkstraScratch scratch;
-            for (int i = range.begin(); i != range.end(); ++i) {
-                if (progress.cancelled()) return;
-                const GraphIteration& it = graph.iterations[size_t(i)];
-                VertexLight& v = vertices[size_t(i)];
-                const auto t0 = clock::now();
-                v.received.resize(it.points.size());
-                for (size_t p = 0; p < it.points.size(); ++p) {
-                    if (p % 64 == 63 && !progress.advance(64)) return;
-                    RandomStream rng(hashKey(settings.seed, uint64_t(i), uint64_t(p)));
-                    v.received[p] = lighter.light(it.points[p], rng);
-                }
-                progress.advance(it.points.size() % 64);
-                const auto t1 = clock::now();
-                if (!diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch, progress)) return;
-                seconds[size_t(i) * 2] = std::chrono::duration<double>(t1 - t0).count();
-                seconds[size_t(i) * 2 + 1] = std::chrono::duration<double>(clock::now() - t1).count();
-            }
-        });
-    });
-    progress.throwIfCancelled();
-
-    // Aggregation in iteration order, then the kernel estimate at every active MSG voxel.
-    const auto t2 = clock::now();
+// Aggregation in iteration order, then the kernel estimate at every active MSG voxel (§3.9–3.11).
+std::unique_ptr<MsgGrid> rasterize(const Context& context, const Volume& volume, const std::vector<VertexLight>& vertices,
+                                   const BakeSettings& settings, double& radius) {
+    const int iterations = int(vertices.size());
     std::vector<Vec3> points;
     std::vector<Rgb> values;
-    for (int i = 0; i < iterations; ++i) {
-        const GraphIteration& it = graph.iterations[size_t(i)];
-        points.insert(points.end(), it.points.begin(), it.points.end());
-        values.insert(values.end(), vertices[size_t(i)].diffused.begin(), vertices[size_t(i)].diffused.end());
+    for (const VertexLight& v : vertices) {
+        points.insert(points.end(), v.positions.begin(), v.positions.end());
+        values.insert(values.end(), v.diffused.begin(), v.diffused.end());
     }
-    const Volume& volume = bakeVolume;
     auto grid = std::make_unique<MsgGrid>();
     grid->grid = msgTopology(*volume.grids().density, settings.gridFactor * volume.voxelSize());
-    double radius = 0;
+    radius = 0;
     if (!points.empty()) {
         const double cell = openvdb::points::computeVoxelSize(PointPositions{points}, uint32_t(settings.pointsPerCell));
         const double k = double(settings.pointsPerKernel) * iterations;
@@ -290,6 +246,57 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
             });
         });
     }
+    return grid;
+}
+
+}  // namespace
+
+std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
+                                   const BakeSettings& settings) {
+    using clock = std::chrono::steady_clock;
+    checkCompatible(*graph.scene, *lights);
+    const int iterations = int(graph.iterations.size());
+    std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
+    std::vector<double> seconds(size_t(iterations) * 2, 0.0);
+    size_t totalPoints = 0;
+    for (const GraphIteration& it : graph.iterations) totalPoints += it.points.size();
+    const Volume& bakeVolume = *lights->volume;
+    const double msgVoxels = double(bakeVolume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
+                        "baking " + std::to_string(totalPoints) + " graph vertices");
+    // Units: one per vertex lit, one per vertex diffused, and the rasterisation as one pass.
+    Progress progress(context, "bake", 2 * uint64_t(totalPoints) + 1);
+
+    // Lighting and diffusion, per iteration in parallel; each keyed by (seed, global iteration, vertex).
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, iterations), [&](const tbb::blocked_range<int>& range) {
+            VertexLighter lighter(*lights, graph.settings, settings);
+            DijkstraScratch scratch;
+            for (int i = range.begin(); i != range.end(); ++i) {
+                if (progress.cancelled()) return;
+                const GraphIteration& it = graph.iterations[size_t(i)];
+                VertexLight& v = vertices[size_t(i)];
+                const auto t0 = clock::now();
+                v.received.resize(it.points.size());
+                for (size_t p = 0; p < it.points.size(); ++p) {
+                    if (p % 64 == 63 && !progress.advance(64)) return;
+                    RandomStream rng(hashKey(settings.seed, uint64_t(graph.settings.firstIteration + i), uint64_t(p)));
+                    v.received[p] = lighter.light(it.points[p], rng);
+                }
+                progress.advance(it.points.size() % 64);
+                const auto t1 = clock::now();
+                if (!diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch, progress)) return;
+                seconds[size_t(i) * 2] = std::chrono::duration<double>(t1 - t0).count();
+                seconds[size_t(i) * 2 + 1] = std::chrono::duration<double>(clock::now() - t1).count();
+            }
+        });
+    });
+    progress.throwIfCancelled();
+
+    for (int i = 0; i < iterations; ++i) vertices[size_t(i)].positions = graph.iterations[size_t(i)].points;
+    const auto t2 = clock::now();
+    double radius = 0;
+    auto grid = rasterize(context, *lights->volume, vertices, settings, radius);
     auto msg = std::make_shared<Msg>(lights, std::move(grid));
     msg->vertices = std::move(vertices);
     msg->kernelRadius = radius;
@@ -299,6 +306,47 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
         msg->secondsDiffusion += seconds[size_t(i) * 2 + 1];
     }
     msg->secondsRasterization = std::chrono::duration<double>(clock::now() - t2).count();
+    progress.advance(1);
+    return msg;
+}
+
+std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_ptr<const Scene> scene,
+                                           std::vector<VertexLight> vertices, const BakeSettings& settings) {
+    using clock = std::chrono::steady_clock;
+    if (vertices.empty()) fail(Status::InvalidArgument, "no iterations to rasterise");
+    size_t totalPoints = 0;
+    for (size_t i = 0; i < vertices.size(); ++i) {
+        const VertexLight& v = vertices[i];
+        if (v.positions.size() != v.diffused.size())
+            fail(Status::InvalidArgument, "iteration " + std::to_string(i) + " has " + std::to_string(v.positions.size()) +
+                                              " positions but " + std::to_string(v.diffused.size()) + " values");
+        for (size_t p = 0; p < v.positions.size(); ++p) {
+            const Vec3& x = v.positions[p];
+            const Rgb& d = v.diffused[p];
+            if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z) || !std::isfinite(d.r) ||
+                !std::isfinite(d.g) || !std::isfinite(d.b) || d.r < 0 || d.g < 0 || d.b < 0)
+                fail(Status::InvalidArgument, "vertex " + std::to_string(p) + " of iteration " + std::to_string(i) +
+                                                  " has a non-finite position or a negative or non-finite value");
+        }
+        totalPoints += v.positions.size();
+    }
+    const Volume& volume = *scene->volume;
+    const double msgVoxels = double(volume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
+                        "rasterising " + std::to_string(totalPoints) + " graph vertices");
+    Progress progress(context, "rasterize", 1);
+    const auto t0 = clock::now();
+    double radius = 0;
+    auto grid = rasterize(context, volume, vertices, settings, radius);
+    auto msg = std::make_shared<Msg>(std::move(scene), std::move(grid));
+    msg->kernelRadius = radius;
+    std::ostringstream parameters;
+    parameters << "iterations=" << vertices.size() << " (merged) grid_factor=" << settings.gridFactor
+               << " points_per_kernel=" << settings.pointsPerKernel << " kernel_tail_weight=" << settings.kernelTailWeight
+               << " points_per_cell=" << settings.pointsPerCell;
+    msg->parameters = parameters.str();
+    msg->vertices = std::move(vertices);
+    msg->secondsRasterization = std::chrono::duration<double>(clock::now() - t0).count();
     progress.advance(1);
     return msg;
 }

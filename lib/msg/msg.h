@@ -35,10 +35,13 @@ struct MsgGrid;  // the OpenVDB grid (msg/msg_grid.h)
 // What a lookup returns (see lightgraph.h, LG_MSG_*).
 enum class MsgQuantity : int32_t { Raw = 0, Radiance = 1, Emission = 2 };
 
-// Per-iteration vertex values, kept for statistics and debug output.
+// Per-iteration vertex values: what rasterisation reads (positions, diffused), kept for
+// statistics, debug output and merging bakes split across processes.
 struct VertexLight {
-    std::vector<Rgb> received;  // L_v: light arriving at each vertex (albedo-weighted) + emission
-    std::vector<Rgb> diffused;  // D_v: after diffusion along the paths
+    std::vector<Vec3> positions;  // world positions (the graph's points)
+    std::vector<Rgb> received;    // L_v: light arriving at each vertex (albedo-weighted) + emission;
+                                  // empty for vertices imported by msgFromVertices
+    std::vector<Rgb> diffused;    // D_v: after diffusion along the paths
 };
 
 class Msg {
@@ -65,6 +68,12 @@ private:
 // and extinction as the graph's). Throws Cancelled, InvalidArgument.
 std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
                                    const BakeSettings& settings);
+
+// Rasterises per-iteration vertex results (in iteration order) into an MSG for `scene`, exactly as
+// bakeMsg does after lighting and diffusion: a bake split across processes and merged here equals
+// the whole bake bit for bit. Throws InvalidArgument, Cancelled.
+std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_ptr<const Scene> scene,
+                                           std::vector<VertexLight> vertices, const BakeSettings& settings);
 
 // Writes the MSG as a vec3 grid "ms" with metadata. Throws Io.
 void writeMsg(const Msg& msg, const std::string& path);

@@ -192,6 +192,78 @@ static void bakes_are_bit_identical_across_threads_and_runs(void** state) {
     lg_context_release(serial);
 }
 
+/* A bake split into pieces (first_iteration) and merged with lg_msg_from_vertices equals the
+ * whole bake (the global `msg`: 4 iterations, seed 0) bit for bit. */
+static void split_bakes_merge_bit_identically(void** state) {
+    const int firsts[2] = {0, 3}, counts[2] = {3, 1};
+    uint64_t vertex_counts[4];
+    double* positions = NULL;
+    float* diffused = NULL;
+    size_t total = 0, count = 0;
+    int piece, i;
+    lg_msg* merged = NULL;
+    float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
+    (void)state;
+    positions = (double*)malloc(4 * 100000 * 3 * sizeof(double));
+    diffused = (float*)malloc(4 * 100000 * 3 * sizeof(float));
+    assert_non_null(positions);
+    assert_non_null(diffused);
+    for (piece = 0; piece < 2; ++piece) {
+        lg_params* p = test_params();
+        lg_graph* g = NULL;
+        lg_msg* m = NULL;
+        LG_CHECK(lg_params_set_int(p, "iterations", counts[piece]));
+        LG_CHECK(lg_params_set_int(p, "first_iteration", firsts[piece]));
+        LG_CHECK(lg_graph_create(ctx, scene, p, &g));
+        LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+        for (i = 0; i < counts[piece]; ++i) {
+            double whole_positions[3 * 2000];
+            float whole_diffused[3 * 2000];
+            size_t whole = 0;
+            LG_CHECK(lg_msg_iteration_vertices(m, (size_t)i, &count, NULL, NULL));
+            assert_true(count > 0 && count <= 2000);
+            LG_CHECK(lg_msg_iteration_vertices(m, (size_t)i, &count, positions + 3 * total, diffused + 3 * total));
+            /* The piece's iteration is the whole bake's iteration firsts[piece] + i. */
+            LG_CHECK(lg_msg_iteration_vertices(msg, (size_t)(firsts[piece] + i), &whole, whole_positions, whole_diffused));
+            assert_int_equal(whole, count);
+            assert_memory_equal(whole_positions, positions + 3 * total, 3 * count * sizeof(double));
+            assert_memory_equal(whole_diffused, diffused + 3 * total, 3 * count * sizeof(float));
+            vertex_counts[firsts[piece] + i] = count;
+            total += count;
+        }
+        LG_EXPECT_ERROR(lg_msg_iteration_vertices(m, (size_t)counts[piece], &count, NULL, NULL),
+                        LG_ERROR_INVALID_ARGUMENT, "out of range");
+        lg_msg_release(m);
+        lg_graph_release(g);
+        lg_params_destroy(p);
+    }
+    LG_CHECK(lg_msg_from_vertices(ctx, scene, 4, vertex_counts, positions, diffused, NULL, &merged));
+    sample_all(msg, LG_MSG_RADIANCE, a);
+    sample_all(merged, LG_MSG_RADIANCE, b);
+    assert_memory_equal(a, b, sizeof a);
+
+    /* Bad input: no iterations, absurd counts, NULL arrays, negative or non-finite values. */
+    LG_EXPECT_ERROR(lg_msg_from_vertices(ctx, scene, 0, vertex_counts, positions, diffused, NULL, &merged),
+                    LG_ERROR_INVALID_ARGUMENT, "iteration_count");
+    {
+        const uint64_t huge[1] = {(uint64_t)1 << 40};
+        LG_EXPECT_ERROR(lg_msg_from_vertices(ctx, scene, 1, huge, positions, diffused, NULL, &merged),
+                        LG_ERROR_INVALID_ARGUMENT, "counts[0]");
+    }
+    LG_EXPECT_ERROR(lg_msg_from_vertices(ctx, scene, 4, vertex_counts, NULL, diffused, NULL, &merged),
+                    LG_ERROR_INVALID_ARGUMENT, "positions");
+    diffused[4] = -1.0f;
+    LG_EXPECT_ERROR(lg_msg_from_vertices(ctx, scene, 4, vertex_counts, positions, diffused, NULL, &merged),
+                    LG_ERROR_INVALID_ARGUMENT, "negative");
+    diffused[4] = 0.0f;
+    positions[0] = NAN;
+    LG_EXPECT_ERROR(lg_msg_from_vertices(ctx, scene, 4, vertex_counts, positions, diffused, NULL, &merged),
+                    LG_ERROR_INVALID_ARGUMENT, "non-finite");
+    lg_msg_release(merged);
+    free(positions);
+    free(diffused);
+}
+
 static void batched_lookup_equals_scalar(void** state) {
     float xyz[GRID_N * GRID_N * GRID_N * 3], rgb[GRID_N * GRID_N * GRID_N * 3];
     lg_msg_quantity q;
@@ -514,6 +586,7 @@ int main(void) {
         cmocka_unit_test(grid_is_linear_in_light_intensity),
         cmocka_unit_test(bakes_are_bit_identical_across_threads_and_runs),
         cmocka_unit_test(batched_lookup_equals_scalar),
+        cmocka_unit_test(split_bakes_merge_bit_identically),
         cmocka_unit_test(cache_round_trip_is_exact),
         cmocka_unit_test(disconnected_islands_stay_finite),
         cmocka_unit_test(every_iteration_gets_its_points),

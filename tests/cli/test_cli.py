@@ -167,3 +167,28 @@ def test_example_scenes_render(tmp_path, name):
     assert result.returncode == 0, result.stderr
     rgba = exr_channels(tmp_path / "e.exr")["RGBA"]
     assert rgba[..., 3].max() > 0.1  # the volume is in view
+
+
+def test_render_on_a_dask_cluster_equals_the_local_render(tmp_path):
+    """`lightgraph render --dask ADDRESS` hands over to lightgraph.farm (the Python binding):
+    tiles and the split bake run on the cluster, and the EXR equals the local one."""
+    distributed = pytest.importorskip("distributed")
+    pytest.importorskip("lightgraph.farm")
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"graph": {"iterations": 3}}})
+    local = run("render", scene, "-o", tmp_path / "local.exr", "-q")
+    assert local.returncode == 0, local.stderr
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        env = {**os.environ, "LIGHTGRAPH_PYTHON": os.environ.get("LIGHTGRAPH_PYTHON", str(ROOT / ".venv/bin/python"))}
+        remote = subprocess.run([CLI, "render", str(scene), "--dask", cluster.scheduler_address, "-o",
+                                 str(tmp_path / "farm.exr")], capture_output=True, text=True, timeout=300, env=env)
+    assert remote.returncode == 0, remote.stderr
+    assert "tiles" in remote.stderr and "bake" in remote.stderr  # progress from the cluster
+    a, b = exr_channels(tmp_path / "local.exr"), exr_channels(tmp_path / "farm.exr")
+    assert set(a) == set(b)
+    for name in a:
+        assert a[name].tobytes() == b[name].tobytes(), name
+    assert a["multiple"].max() > 0
+    bad = subprocess.run([CLI, "render", str(scene), "--dask", "tcp://127.0.0.1:1", "-o", str(tmp_path / "x.exr"), "-q"],
+                         capture_output=True, text=True, timeout=120, env={**env, "DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT": "3s"})
+    assert bad.returncode == 1 and "lightgraph:" in bad.stderr

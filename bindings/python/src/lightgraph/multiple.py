@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import Any, Optional, Tuple
+from typing import Any, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -81,6 +81,10 @@ def _points(positions: Any) -> np.ndarray:
 
 
 
+def _msg_from_bytes(scene: Scene, data: bytes) -> "Msg":
+    return Msg.from_bytes(scene, data)
+
+
 class Msg(Handle):
     """A multiple-scattering grid: bake one from a graph (Msg.bake) or read one (Msg.read)."""
 
@@ -97,7 +101,66 @@ class Msg(Handle):
         with lg_params("msg", params) as p:
             ctx.call(lib.lg_msg_bake, ctx.cdata, graph.cdata, scene.cdata if scene is not None else ffi.NULL,
                      p, out)
-        return cls(out[0])
+        msg = cls(out[0])
+        msg.scene = scene if scene is not None else graph.scene
+        return msg
+
+    @classmethod
+    def from_vertices(cls, scene: Scene, iterations: Sequence[Tuple[np.ndarray, np.ndarray]], *,
+                      context: Optional[Context] = None, **params: Any) -> "Msg":
+        """Rasterises per-iteration vertex results — (positions (n, 3) float64, diffused (n, 3)
+        float32) in global iteration order, as iteration_vertices exports them from the pieces of
+        a split bake — into one MSG, bit-identical to baking all the iterations at once."""
+        ctx = resolve(context)
+        if not iterations:
+            raise InvalidArgumentError("from_vertices needs at least one iteration")
+        counts = np.array([len(p) for p, _ in iterations], dtype=np.uint64)
+        positions = np.ascontiguousarray(np.concatenate([np.asarray(p, np.float64).reshape(-1, 3) for p, _ in iterations]))
+        diffused = np.ascontiguousarray(np.concatenate([np.asarray(d, np.float32).reshape(-1, 3) for _, d in iterations]))
+        if len(positions) != len(diffused):
+            raise InvalidArgumentError(f"{len(positions)} positions but {len(diffused)} values")
+        out = ffi.new("lg_msg**")
+        with lg_params("msg", params) as p:
+            ctx.call(lib.lg_msg_from_vertices, ctx.cdata, scene.cdata, len(counts), ffi.from_buffer("uint64_t[]", counts),
+                     ffi.cast("double*", positions.ctypes.data), float_pointer(diffused), p, out)
+        msg = cls(out[0])
+        msg.scene = scene
+        return msg
+
+    def iteration_vertices(self, iteration: int) -> Tuple[np.ndarray, np.ndarray]:
+        """(positions (n, 3) float64, diffused light (n, 3) float32) of one iteration."""
+        count = ffi.new("size_t*")
+        check(lib.lg_msg_iteration_vertices(self.cdata, iteration, count, ffi.NULL, ffi.NULL))
+        positions = np.empty((count[0], 3), dtype=np.float64)
+        diffused = np.empty((count[0], 3), dtype=np.float32)
+        check(lib.lg_msg_iteration_vertices(self.cdata, iteration, count, ffi.cast("double*", positions.ctypes.data),
+                                            float_pointer(diffused)))
+        return positions, diffused
+
+    def to_bytes(self) -> bytes:
+        """The MSG as the bytes of its .vdb file (see write)."""
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "ms.vdb")
+            self.write(path)
+            with open(path, "rb") as f:
+                return f.read()
+
+    @classmethod
+    def from_bytes(cls, scene: Scene, data: bytes, *, context: Optional[Context] = None) -> "Msg":
+        """Reads an MSG from the bytes of its .vdb file."""
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "ms.vdb")
+            with open(path, "wb") as f:
+                f.write(data)
+            return cls.read(scene, path, context=context)
+
+    def __reduce__(self):
+        """Pickles as its scene and .vdb bytes, for worker processes (lightgraph.farm)."""
+        return (_msg_from_bytes, (self.scene, self.to_bytes()))
 
     @classmethod
     def read(cls, scene: Scene, path: PathLike, *, context: Optional[Context] = None) -> "Msg":
@@ -105,7 +168,9 @@ class Msg(Handle):
         ctx = resolve(context)
         out = ffi.new("lg_msg**")
         ctx.call(lib.lg_msg_read, ctx.cdata, scene.cdata, os.fsencode(path), out)
-        return cls(out[0])
+        msg = cls(out[0])
+        msg.scene = scene
+        return msg
 
     def write(self, path: PathLike) -> None:
         """Writes a .vdb with a vec3 grid "ms" and LightGraph metadata."""

@@ -47,7 +47,9 @@ class Volume(Handle):
         out = ffi.new("lg_volume**")
         with lg_params("volume", params) as p:
             ctx.call(lib.lg_volume_open, ctx.cdata, os.fsencode(path), p, out)
-        return cls(out[0])
+        volume = cls(out[0])
+        volume.source = ("open", os.fspath(path), dict(params))
+        return volume
 
     @classmethod
     def from_dense(cls, density: Any, voxel_size: float, origin: Sequence[float] = (0.0, 0.0, 0.0), *,
@@ -68,7 +70,9 @@ class Volume(Handle):
         glow_p = float_pointer(glow) if glow is not None else ffi.NULL
         ctx.call(lib.lg_volume_create_dense, ctx.cdata, float_pointer(grid), glow_p,
                  nx, ny, nz, float(voxel_size), origin3, out)
-        return cls(out[0])
+        volume = cls(out[0])
+        volume.source = ("dense", grid, float(voxel_size), tuple(float(v) for v in origin), glow)
+        return volume
 
     @classmethod
     def procedural(cls, kind: str = "cloud", *, context: Optional[Context] = None, **params: Any) -> "Volume":
@@ -77,7 +81,14 @@ class Volume(Handle):
         out = ffi.new("lg_volume**")
         with lg_params("procedural", params) as p:
             ctx.call(lib.lg_volume_create_procedural, ctx.cdata, kind.encode(), p, out)
-        return cls(out[0])
+        volume = cls(out[0])
+        volume.source = ("procedural", kind, dict(params))
+        return volume
+
+    def __reduce__(self):
+        """Pickles as how it was made (a file path, procedural parameters or the dense arrays), so
+        that worker processes (lightgraph.farm) rebuild it; files must be on shared storage."""
+        return (_rebuild_volume, (self.source,))
 
     def write(self, path: PathLike) -> None:
         """Writes the grids to an OpenVDB file that Volume.open reads back."""
@@ -130,6 +141,15 @@ class Volume(Handle):
         return bool(out[0])
 
 
+def _rebuild_volume(source) -> Volume:
+    if source[0] == "open":
+        return Volume.open(source[1], **source[2])
+    if source[0] == "procedural":
+        return Volume.procedural(source[1], **source[2])
+    _, grid, voxel_size, origin, glow = source
+    return Volume.from_dense(grid, voxel_size, origin, emission=glow)
+
+
 @dataclass(frozen=True)
 class GridInfo:
     """One grid of a VDB file, as inspect_vdb reports it."""
@@ -173,6 +193,13 @@ class Light(Handle):
         self.type = type
         self.params = dict(params)  # as given; what converters (lightgraph.mitsuba) read
 
+    def __reduce__(self):
+        return (_rebuild_light, (self.type, self.params))
+
+
+def _rebuild_light(type: str, params: dict) -> "Light":
+    return Light(type, **params)
+
 
 def DistantLight(**params: Any) -> Light:
     """A distant light: direction (travel), color, intensity (irradiance)."""
@@ -204,6 +231,13 @@ class Scene(Handle):
         self.lights = tuple(lights)
         self.shading = dict(shading)
 
+    def __reduce__(self):
+        return (_rebuild_scene, (self.volume, self.lights, self.shading))
+
+
+def _rebuild_scene(volume: Volume, lights, shading: dict) -> "Scene":
+    return Scene(volume, lights, **shading)
+
 
 class Camera(Handle):
     """A perspective camera (parameters of scope "camera": position, look_at/up or rotation,
@@ -216,3 +250,10 @@ class Camera(Handle):
             ctx.call(lib.lg_camera_create, ctx.cdata, p, out)
         super().__init__(out[0], lib.lg_camera_release)
         self.params = dict(params)
+
+    def __reduce__(self):
+        return (_rebuild_camera, (self.params,))
+
+
+def _rebuild_camera(params: dict) -> "Camera":
+    return Camera(**params)
