@@ -436,6 +436,11 @@ LG_API lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity
 /* Writes the MSG as a .vdb file: a vec3 grid "ms" and metadata (library version, parameters,
  * seeds, the volume's name and bounds). */
 LG_API lg_status lg_msg_write(const lg_msg* msg, const char* path);
+/* Writes the MSG like lg_msg_write together with its volume's density (and emission) grids, in
+ * the volume's own index spaces: one .vdb a host renderer loads as a volume object whose
+ * vec3 attribute "ms" is the grid (e.g. Cycles), and that lg_msg_read and lg_volume_open read.
+ * @return LG_OK; LG_ERROR_IO; LG_ERROR_INVALID_ARGUMENT (NULL, a volume grid named "ms"). Since 0.1. */
+LG_API lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path);
 /* Reads an MSG written by lg_msg_write for `scene` (a scene over the same volume).
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_FORMAT (not VDB, corrupt, wrong grid type, no
  *   LightGraph metadata); LG_ERROR_NOT_FOUND (no "ms" grid); LG_ERROR_INVALID_ARGUMENT (baked for

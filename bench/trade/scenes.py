@@ -23,6 +23,9 @@ class Study:
     name: str
     size: Tuple[int, int]
     build: Callable[[lg.Context], Tuple[lg.Scene, lg.Camera]]
+    # Reference spp: Mitsuba's delta tracking takes steps of the global majorant, so the dense
+    # Mantaflow volumes cost it 4-8x more per sample than the cloud; their references are smaller.
+    reference_spp: int = 2048
 
 
 def cloud(ctx):
@@ -53,9 +56,9 @@ def studies(scale: float = 1.0) -> Dict[str, Study]:
     def size(w, h):
         return max(8, round(w * scale)), max(8, round(h * scale))
 
-    return {"cloud": Study("cloud", size(320, 180), cloud),
-            "plume": Study("plume", size(216, 288), plume),
-            "fire": Study("fire", size(216, 288), fire)}
+    return {"cloud": Study("cloud", size(320, 180), cloud, 2048),
+            "plume": Study("plume", size(216, 288), plume, 512),
+            "fire": Study("fire", size(216, 288), fire, 1024)}
 
 
 def reference(study: Study, scene, camera, spp: int, max_depth: int, cache: Path) -> Dict[str, np.ndarray]:

@@ -60,12 +60,13 @@ def run_scene(ctx, study, args, cache):
     scene, camera = study.build(ctx)
     w, h = study.size
     print(f"== {study.name} {w}x{h}", flush=True)
-    full = scenes.reference(study, scene, camera, args.ref_spp, -1, cache)
-    single = scenes.reference(study, scene, camera, args.ref_spp // 2, 2, cache)
+    ref_spp = args.ref_spp or study.reference_spp
+    full = scenes.reference(study, scene, camera, ref_spp, -1, cache)
+    single = scenes.reference(study, scene, camera, ref_spp // 2, 2, cache)
     ms_ref = {"mean": full["mean"] - single["mean"], "variance": full["variance"] + single["variance"]}
     alpha = lg.render(scene, camera, w, h, aovs=("beauty",), samples=4, context=ctx)["beauty"][..., 3]
     mask = np.broadcast_to((alpha > 0.01)[..., None], full["mean"].shape)
-    result = {"scene": study.name, "size": [w, h], "ref_spp": args.ref_spp,
+    result = {"scene": study.name, "size": [w, h], "ref_spp": ref_spp,
               "reference_seconds": float(full["seconds"]),
               "reference_noise": scenes.noise_floor(full), "reference_noise_inside": scenes.noise_floor(full, mask),
               "ms_fraction": float(ms_ref["mean"].mean() / full["mean"].mean()), "mitsuba": [], "ours": []}
@@ -170,7 +171,7 @@ def main() -> None:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = [1, 5], [2], [1, 4, 16], 64, 0.25
     else:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = (
-            [1, 5, 25, 100, 500], [1, 2, 5], [1, 4, 16, 64, 256], 2048, 1.0)
+            [1, 5, 25, 100, 500], [1, 2, 5], [1, 4, 16, 64, 256], None, 1.0)
     args.samples = 4
     ctx = lg.Context()
     all_studies = scenes.studies(scale)

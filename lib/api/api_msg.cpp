@@ -271,6 +271,14 @@ lg_status lg_msg_write(const lg_msg* msg, const char* path) {
     });
 }
 
+lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(path, "path");
+        lg::writeMsg(*msg->msg, path, /*withVolume=*/true);
+    });
+}
+
 lg_status lg_msg_read(lg_context* context, const lg_scene* scene, const char* path, lg_msg** out) {
     return guard(__func__, [&] {
         require(context, "context");

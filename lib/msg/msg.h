@@ -75,8 +75,9 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
 std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_ptr<const Scene> scene,
                                            std::vector<VertexLight> vertices, const BakeSettings& settings);
 
-// Writes the MSG as a vec3 grid "ms" with metadata. Throws Io.
-void writeMsg(const Msg& msg, const std::string& path);
+// Writes the MSG as a vec3 grid "ms" with metadata; with `withVolume`, the volume's density and
+// emission grids too. Throws Io.
+void writeMsg(const Msg& msg, const std::string& path, bool withVolume = false);
 // Reads an MSG written by writeMsg for `scene` (whose volume must have the bounds recorded).
 // Throws Io, Format, NotFound, InvalidArgument.
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path);

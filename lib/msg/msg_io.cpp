@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "lightgraph.h"
 #include "msg/msg_grid.h"
+#include "volume/vdb_access.h"
 
 namespace lg {
 
@@ -18,7 +19,7 @@ openvdb::Vec3d vdbBounds(Vec3 v) { return {v.x, v.y, v.z}; }
 
 }  // namespace
 
-void writeMsg(const Msg& msg, const std::string& path) {
+void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
     openvdb::initialize();
     auto grid = msg.grid().grid->deepCopy();
     grid->setName(kGridName);
@@ -29,9 +30,18 @@ void writeMsg(const Msg& msg, const std::string& path) {
     grid->insertMeta("lightgraph_bounds_min", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMin())));
     grid->insertMeta("lightgraph_bounds_max", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMax())));
     grid->insertMeta("lightgraph_kernel_radius", openvdb::DoubleMetadata(msg.kernelRadius));
+    openvdb::GridPtrVec grids{grid};
+    if (withVolume) {
+        // One file a host loads as a volume object: its density (and emission) with the ms grid.
+        const VolumeGrids& volume = msg.scene().volume->grids();
+        if (volume.density->getName() == kGridName || (volume.emission && volume.emission->getName() == kGridName))
+            fail(Status::InvalidArgument, "the volume has a grid named 'ms' already");
+        grids.push_back(volume.density);
+        if (volume.emission) grids.push_back(volume.emission);
+    }
     try {
         openvdb::io::File file(path);
-        file.write({grid});
+        file.write(grids);
         file.close();
     } catch (const std::exception& e) {
         fail(Status::Io, "cannot write '" + path + "': " + e.what());

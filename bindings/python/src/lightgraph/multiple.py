@@ -137,6 +137,11 @@ class Msg(Handle):
                                             float_pointer(diffused)))
         return positions, diffused
 
+    def write_with_volume(self, path: PathLike) -> None:
+        """Writes the "ms" grid together with the volume's density (and emission) grids: one .vdb
+        a host such as Cycles loads as a volume whose attribute "ms" is the grid."""
+        check(lib.lg_msg_write_with_volume(self.cdata, os.fsencode(path)))
+
     def to_bytes(self) -> bytes:
         """The MSG as the bytes of its .vdb file (see write)."""
         import tempfile

@@ -1,0 +1,223 @@
+"""LightGraph multiple scattering for Cycles.
+
+A panel on Volume objects (Properties > Volume data > LightGraph) with the LightGraph parameters
+and a "Bake multiple scattering" operator. Baking converts the scene's suns, point lights and
+constant world, and the object's Principled Volume, into a LightGraph scene; builds the graphs
+(kept, so moving the lights re-bakes without create-graph); bakes the multiple-scattering grid
+and writes it with the object's density into `<blend dir>/<object>_lightgraph.vdb`, which becomes
+the object's file; and wires the material so that Cycles reads the grid as volume emission on
+camera rays only, with volume bounces set to 0: Cycles computes single scattering, LightGraph
+supplies the rest. Needs the `lightgraph` Python package (bindings/python) importable by Blender.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+from typing import Any, Dict, Tuple
+
+import bpy
+
+bl_info = {
+    "name": "LightGraph multiple scattering",
+    "author": "LightGraph",
+    "version": (0, 1, 0),
+    "blender": (4, 2, 0),
+    "location": "Properties > Volume Data > LightGraph",
+    "description": "Bakes LightGraph multiple scattering for a volume and renders it in Cycles",
+    "category": "Render",
+}
+
+NODE_PREFIX = "LightGraph "
+
+# Graphs kept between bakes: the key holds what a graph depends on (file, density shading,
+# graph parameters), never the lights.
+_GRAPHS: Dict[Tuple, Any] = {}
+_STATS = {"graphs_built": 0, "bakes": 0}
+
+
+class LightGraphSettings(bpy.types.PropertyGroup):
+    iterations: bpy.props.IntProperty(name="Iterations", default=25, min=1, max=100000,
+                                      description="LightGraph iterations (random graphs): more is smoother")
+    points_per_kernel: bpy.props.IntProperty(name="Points per Kernel", default=3, min=1, max=1000)
+    scatter_density_scale: bpy.props.FloatProperty(name="MS Density Scale", default=1.0, min=0.0, soft_max=4.0,
+                                                   description="Density multiplier of the medium light diffuses through")
+    scatter_density_min: bpy.props.FloatProperty(name="MS Density Minimum", default=0.025, min=0.0, soft_max=1.0)
+    grid_factor: bpy.props.IntProperty(name="Grid Factor", default=4, min=1, max=64,
+                                       description="Multiple-scattering voxel size in density voxels")
+    mask_power: bpy.props.FloatProperty(name="Mask Power", default=1.0, min=0.0, max=16.0,
+                                        description="Exponent of the density mask clamp(density, 0, 1)^p")
+    scale: bpy.props.FloatProperty(name="Scale", default=2.4, min=0.0, soft_max=10.0,
+                                   description="Multiplier of the multiple scattering")
+    seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
+    source_path: bpy.props.StringProperty(name="Source", subtype="FILE_PATH",
+                                          description="The object's own .vdb before the first bake")
+    baked_path: bpy.props.StringProperty(name="Baked", subtype="FILE_PATH")
+
+
+def _source_path(volume) -> str:
+    settings = volume.lightgraph
+    if not settings.source_path:
+        settings.source_path = volume.filepath
+    return bpy.path.abspath(settings.source_path)
+
+
+def _output_path(obj) -> str:
+    directory = bpy.path.abspath("//") if bpy.data.filepath else bpy.app.tempdir
+    return os.path.join(directory, f"{bpy.path.clean_name(obj.name)}_lightgraph.vdb")
+
+
+def _wire_material(material, node, settings, density_attribute: str) -> None:
+    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(ρ, 0, 1)^p × scale / 4π,
+    ρ = Density × grid value: our renderer's LG_MSG_EMISSION per unit length, on camera rays only
+    so Cycles does not scatter it again."""
+    tree = material.node_tree
+    nodes, links = tree.nodes, tree.links
+    for old in [n for n in nodes if n.name.startswith(NODE_PREFIX)]:
+        nodes.remove(old)
+
+    def add(kind, name, **props):
+        n = nodes.new(kind)
+        n.name = n.label = NODE_PREFIX + name
+        for key, value in props.items():
+            setattr(n, key, value)
+        n.location = (node.location.x - 600, node.location.y - 100 * len([m for m in nodes if m.name.startswith(NODE_PREFIX)]))
+        return n
+
+    ms = add("ShaderNodeAttribute", "ms", attribute_name="ms", attribute_type="GEOMETRY")
+    dens = add("ShaderNodeAttribute", "density", attribute_name=density_attribute, attribute_type="GEOMETRY")
+    path = add("ShaderNodeLightPath", "light path")
+    rho = add("ShaderNodeMath", "rho", operation="MULTIPLY")
+    rho.inputs[1].default_value = node.inputs["Density"].default_value
+    links.new(dens.outputs["Fac"], rho.inputs[0])
+    clamp = add("ShaderNodeMath", "clamp", operation="MINIMUM")
+    clamp.inputs[1].default_value = 1.0
+    links.new(rho.outputs[0], clamp.inputs[0])
+    mask = add("ShaderNodeMath", "mask", operation="POWER")
+    mask.inputs[1].default_value = settings.mask_power
+    links.new(clamp.outputs[0], mask.inputs[0])
+    weight = add("ShaderNodeMath", "weight", operation="MULTIPLY")
+    links.new(rho.outputs[0], weight.inputs[0])
+    links.new(mask.outputs[0], weight.inputs[1])
+    camera_only = add("ShaderNodeMath", "camera rays", operation="MULTIPLY")
+    links.new(weight.outputs[0], camera_only.inputs[0])
+    links.new(path.outputs["Is Camera Ray"], camera_only.inputs[1])
+    strength = add("ShaderNodeMath", "strength", operation="MULTIPLY")
+    strength.inputs[1].default_value = settings.scale / (4 * math.pi)
+    links.new(camera_only.outputs[0], strength.inputs[0])
+    tint = add("ShaderNodeVectorMath", "scattering", operation="MULTIPLY")
+    tint.inputs[1].default_value = tuple(node.inputs["Color"].default_value[:3])
+    links.new(ms.outputs["Vector"], tint.inputs[0])
+    links.new(tint.outputs[0], node.inputs["Emission Color"])
+    links.new(strength.outputs[0], node.inputs["Emission Strength"])
+
+
+def bake(context, obj) -> Dict[str, Any]:
+    """Bakes and wires `obj`; returns timings and whether the graph was reused."""
+    import lightgraph as lg
+
+    from . import convert
+
+    if obj is None or obj.type != "VOLUME":
+        raise ValueError("select a Volume object")
+    volume_data = obj.data
+    settings = volume_data.lightgraph
+    material = obj.active_material
+    node = convert.principled_volume(material)
+    if node is None:
+        raise ValueError(f"'{obj.name}' needs a material with a Principled Volume node")
+    source = _source_path(volume_data)
+    density_attribute = node.inputs["Density Attribute"].default_value if "Density Attribute" in node.inputs else "density"
+    density_attribute = density_attribute or "density"
+    start = time.perf_counter()
+    shading = convert.shading_of(node)
+    shading.update(scatter_scale=settings.scale, scatter_mask_power=settings.mask_power)
+    graph_params = {"iterations": settings.iterations, "seed": settings.seed,
+                    "scatter_density_scale": settings.scatter_density_scale,
+                    "scatter_density_min": settings.scatter_density_min}
+    key = (source, os.path.getmtime(source), density_attribute,
+           tuple(sorted((k, v) for k, v in shading.items() if k in ("density_scale", "absorption", "scattering"))),
+           tuple(sorted(graph_params.items())))
+    reused = key in _GRAPHS
+    if reused:
+        graph = _GRAPHS[key]
+        volume = graph.scene.volume
+    else:
+        volume = lg.Volume.open(source, density_grid=density_attribute, emission_grid="")
+        graph = lg.Graph(lg.Scene(volume, [], **shading), **graph_params)
+        _GRAPHS.clear()  # one kept graph per session is enough to re-light; memory stays bounded
+        _GRAPHS[key] = graph
+        _STATS["graphs_built"] += 1
+    graph_seconds = time.perf_counter() - start
+    scene = lg.Scene(volume, convert.lights_of(context.scene, obj), **shading)
+    msg = lg.Msg.bake(graph, scene, grid_factor=settings.grid_factor, points_per_kernel=settings.points_per_kernel)
+    _STATS["bakes"] += 1
+    output = _output_path(obj)
+    msg.write_with_volume(output)
+    settings.baked_path = output
+    volume_data.filepath = output
+    volume_data.grids.load()
+    volume_data.render.precision = "FULL"
+    _wire_material(material, node, settings, density_attribute)
+    context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
+    return {"graph_reused": reused, "graph_seconds": graph_seconds,
+            "bake_seconds": time.perf_counter() - start - graph_seconds, "path": output}
+
+
+class LIGHTGRAPH_OT_bake(bpy.types.Operator):
+    """Bake LightGraph multiple scattering for the active volume and wire it into its material"""
+    bl_idname = "lightgraph.bake"
+    bl_label = "Bake Multiple Scattering"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.object is not None and context.object.type == "VOLUME"
+
+    def execute(self, context):
+        try:
+            info = bake(context, context.object)
+        except Exception as error:  # reported in the UI, never a crash
+            self.report({"ERROR"}, f"LightGraph: {error}")
+            return {"CANCELLED"}
+        how = "graph reused" if info["graph_reused"] else "new graph"
+        self.report({"INFO"}, f"LightGraph: baked in {info['graph_seconds'] + info['bake_seconds']:.2f} s ({how}) "
+                              f"-> {info['path']}")
+        return {"FINISHED"}
+
+
+class LIGHTGRAPH_PT_panel(bpy.types.Panel):
+    bl_label = "LightGraph"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "data"
+
+    @classmethod
+    def poll(cls, context):
+        return context.volume is not None
+
+    def draw(self, context):
+        settings = context.volume.lightgraph
+        layout = self.layout
+        layout.use_property_split = True
+        for name in ("iterations", "points_per_kernel", "scatter_density_scale", "scatter_density_min",
+                     "grid_factor", "mask_power", "scale", "seed"):
+            layout.prop(settings, name)
+        layout.operator(LIGHTGRAPH_OT_bake.bl_idname, icon="RENDER_STILL")
+        if settings.baked_path:
+            layout.label(text=f"Baked: {os.path.basename(settings.baked_path)}")
+
+
+_CLASSES = (LightGraphSettings, LIGHTGRAPH_OT_bake, LIGHTGRAPH_PT_panel)
+
+
+def register():
+    for cls in _CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Volume.lightgraph = bpy.props.PointerProperty(type=LightGraphSettings)
+
+
+def unregister():
+    del bpy.types.Volume.lightgraph
+    for cls in reversed(_CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,163 @@
+"""The Blender add-on, headless (PyPI bpy), on the Mantaflow plume at 64x36 in Cycles on the CPU:
+it registers, bakes and renders; with LightGraph the image carries multiple scattering close to
+our renderer's multiple-scattering AOV of the same scene; against Cycles' own full multiple
+scattering at high spp, LightGraph-in-Cycles is closer than Cycles' single scattering alone; and
+moving the sun re-bakes over the kept graph."""
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+bpy = pytest.importorskip("bpy")
+import lightgraph as lg  # noqa: E402
+
+import lightgraph_blender as addon  # noqa: E402
+from lightgraph_blender import convert  # noqa: E402
+
+W, H = 64, 36
+DENSITY = 8.0
+PLUME = Path(os.environ.get("LG_TEST_DATA", Path(__file__).resolve().parents[4] / "shared" / "data")) / "plume_f050.vdb"
+
+
+def build_scene(tmp_path):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    data = bpy.data.volumes.new("plume")
+    data.filepath = str(PLUME)
+    obj = bpy.data.objects.new("plume", data)
+    scene.collection.objects.link(obj)
+    material = bpy.data.materials.new("smoke")
+    material.use_nodes = True
+    nodes = material.node_tree.nodes
+    nodes.clear()
+    volume = nodes.new("ShaderNodeVolumePrincipled")
+    volume.inputs["Density"].default_value = DENSITY
+    volume.inputs["Color"].default_value = (0.94, 0.94, 0.94, 1.0)
+    volume.inputs["Absorption Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+    output = nodes.new("ShaderNodeOutputMaterial")
+    material.node_tree.links.new(volume.outputs["Volume"], output.inputs["Volume"])
+    data.materials.append(material)
+    sun = bpy.data.objects.new("sun", bpy.data.lights.new("sun", "SUN"))
+    sun.data.energy = 4.0
+    sun.rotation_euler = (math.radians(50), 0.0, math.radians(30))
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+    cam.location = (1.0, -3.6, 1.5)
+    cam.rotation_euler = (math.radians(90), 0.0, 0.0)
+    cam.data.lens_unit = "FOV"
+    cam.data.angle = math.radians(50)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    world = bpy.data.worlds.new("sky")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.3, 0.4, 0.55, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.3
+    scene.world = world
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = W, H, 100
+    scene.render.film_transparent = True
+    scene.cycles.use_adaptive_sampling = False
+    scene.cycles.use_denoising = False
+    scene.cycles.sample_clamp_direct = scene.cycles.sample_clamp_indirect = 0.0
+    scene.cycles.transparent_max_bounces = 64
+    scene.cycles.max_bounces = 1024
+    data.render.precision = "FULL"
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.image_settings.color_depth = "32"
+    scene.view_settings.view_transform = "Standard"
+    bpy.data.filepath  # unsaved: the add-on writes next to bpy.app.tempdir
+    return scene, obj
+
+
+def render(scene, tmp_path, name, samples, volume_bounces=None, seed=0):
+    import OpenEXR
+
+    scene.cycles.samples = samples
+    scene.cycles.seed = seed
+    if volume_bounces is not None:
+        scene.cycles.volume_bounces = volume_bounces
+    scene.render.filepath = str(tmp_path / f"{name}.exr")
+    start = time.perf_counter()
+    bpy.ops.render.render(write_still=True)
+    seconds = time.perf_counter() - start
+    with OpenEXR.File(str(tmp_path / f"{name}.exr")) as f:
+        channels = f.channels()
+        rgba = channels["RGBA"].pixels if "RGBA" in channels else np.dstack([channels[c].pixels for c in "RGBA"])
+    return np.asarray(rgba, dtype=np.float32)[..., :3], seconds
+
+
+def rel_rmse(a, b, mask):
+    return float(np.sqrt(np.mean((a[mask] - b[mask]) ** 2)) / np.mean(b[mask]))
+
+
+@pytest.fixture(scope="module")
+def registered():
+    addon.register()
+    yield
+    addon.unregister()
+
+
+def test_the_addon_registers_and_its_panel_polls(registered):
+    assert hasattr(bpy.types.Volume, "lightgraph")
+    assert bpy.ops.lightgraph.bake.poll() is False  # no volume selected yet
+
+
+def test_bake_and_render_in_cycles(registered, tmp_path):
+    scene, obj = build_scene(tmp_path)
+    single, single_seconds = render(scene, tmp_path, "single", samples=64, volume_bounces=0)
+
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.lightgraph.bake() == {"FINISHED"}
+    baked = obj.data.lightgraph.baked_path
+    assert Path(baked).is_file() and obj.data.filepath == baked
+    assert {g.name for g in obj.data.grids} >= {"density", "ms"}
+    assert scene.cycles.volume_bounces == 0
+    with_lg, lg_seconds = render(scene, tmp_path, "lightgraph", samples=64)
+
+    # Cycles' own multiple scattering, at high spp: the reference.
+    material = obj.active_material
+    node = convert.principled_volume(material)
+    for link in list(material.node_tree.links):
+        if link.to_node == node and link.to_socket.name in ("Emission Color", "Emission Strength"):
+            material.node_tree.links.remove(link)
+    node.inputs["Emission Strength"].default_value = 0.0
+    reference, reference_seconds = render(scene, tmp_path, "reference", samples=1024, volume_bounces=256)
+    alpha_mask = reference.sum(-1) > 1e-3
+    mask = np.broadcast_to(alpha_mask[..., None], reference.shape)
+
+    ms_cycles = with_lg - single
+    assert ms_cycles.mean() > 0.05 * single.mean(), "LightGraph added no multiple scattering"
+
+    # Our renderer's multiple-scattering AOV of the same scene (in the object's space).
+    volume = lg.Volume.open(baked, density_grid="density", emission_grid="")
+    shading = convert.shading_of(node)
+    settings = obj.data.lightgraph
+    ours_scene = lg.Scene(volume, convert.lights_of(scene, obj), **shading, scatter_scale=settings.scale,
+                          scatter_mask_power=settings.mask_power)
+    msg = lg.Msg.read(ours_scene, baked)
+    ours = lg.render(ours_scene, convert.camera_of(scene, obj), W, H, aovs=("single", "multiple"), msg=msg, samples=16)
+    ratio = ms_cycles.mean() / ours["multiple"].mean()
+    print(f"MS in Cycles / ours: {ratio:.3f}; single in Cycles / ours: {single.mean() / ours['single'].mean():.3f}")
+    assert 0.75 < ratio < 1.33
+
+    error_single, error_lg = rel_rmse(single, reference, mask), rel_rmse(with_lg, reference, mask)
+    print(f"means: single {single.mean():.4f} with LG {with_lg.mean():.4f} reference {reference.mean():.4f}")
+    print(f"error vs Cycles full MS ({reference_seconds:.1f} s): single {error_single:.3f} ({single_seconds:.1f} s), "
+          f"with LightGraph {error_lg:.3f} ({lg_seconds:.1f} s)")
+    assert error_lg < error_single
+
+
+def test_moving_the_sun_rebakes_over_the_kept_graph(registered, tmp_path):
+    scene, obj = build_scene(tmp_path)
+    bpy.context.view_layer.objects.active = obj
+    first = addon.bake(bpy.context, obj)
+    scene.objects["sun"].rotation_euler = (math.radians(30), 0.0, math.radians(120))
+    second = addon.bake(bpy.context, obj)
+    assert second["graph_reused"] and second["graph_seconds"] < 0.1 * max(first["graph_seconds"], 1e-3) + 0.01
+    with pytest.raises(ValueError, match="Principled Volume"):
+        obj.active_material.node_tree.nodes.clear()
+        addon.bake(bpy.context, obj)
