@@ -1,6 +1,7 @@
 """Render-farm scaling on this machine: the same frame (procedural cloud, 128^3, λ = 25, 480×270,
 4 spp) rendered and baked locally and through lightgraph.farm on a LocalCluster of 1 and 2
-single-threaded worker processes. Reports seconds and ratios measured in one run; every farm
+single-threaded worker processes (each worker's library context gets the worker's one thread).
+Farm bakes are cold (workers' kept graphs dropped first); the re-bake row reuses them. Reports seconds and ratios measured in one run; every farm
 result is checked bit-identical to the local one.
 
     .venv/bin/python bench/farm.py [--repeats 3]
@@ -8,6 +9,7 @@ result is checked bit-identical to the local one.
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 
@@ -55,18 +57,28 @@ def main() -> None:
     for workers in (1, 2):
         with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                           dashboard_address=None, silence_logs=40) as cluster, Client(cluster) as client:
-            bake_s, msg = timed(lambda: farm.bake(client, s, iterations=args.iterations, pieces=2 * workers), args.repeats)
+            def cold_bake():
+                client.run(farm.forget_graphs)
+                return farm.bake(client, s, iterations=args.iterations, pieces=2 * workers)
+
+            bake_s, msg = timed(cold_bake, args.repeats)
+            rebake_s, _ = timed(lambda: farm.bake(client, s, iterations=args.iterations, pieces=2 * workers),
+                                args.repeats)
             render_s, image = timed(lambda: farm.render_frame(client, s, c, W, H, msg=reference_msg, samples=spp,
                                                               tile_size=64), args.repeats)
             points = np.random.default_rng(0).uniform(-1, 1, (5000, 3)).astype(np.float32)
             assert msg.sample(points).tobytes() == reference_msg.sample(points).tobytes(), "split bake differs"
             assert image["beauty"].tobytes() == reference["beauty"].tobytes(), "tiled frame differs"
             rows.append((f"farm, {workers} worker{'s' if workers > 1 else ''}", bake_s, render_s))
+            rows.append((f"farm, {workers} worker{'s' if workers > 1 else ''}, re-bake over kept graphs", rebake_s,
+                         math.nan))
     base_bake, base_render = rows[0][1], rows[0][2]
     print(f"| path | bake (create-graph + bake-MSG) s | render s | bake vs local 1 thread | render vs local 1 thread |")
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, bake_s, render_s in rows:
-        print(f"| {name} | {bake_s:.2f} | {render_s:.2f} | {base_bake / bake_s:.2f}× | {base_render / render_s:.2f}× |")
+        render_cell = "–" if math.isnan(render_s) else f"{render_s:.2f}"
+        ratio_cell = "–" if math.isnan(render_s) else f"{base_render / render_s:.2f}×"
+        print(f"| {name} | {bake_s:.2f} | {render_cell} | {base_bake / bake_s:.2f}× | {ratio_cell} |")
 
 
 if __name__ == "__main__":

@@ -32,3 +32,9 @@ set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
 add_test(NAME test_cli COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_REQUIRED python_binding
   ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA}")
+
+# The Blender add-on, headless (PyPI bpy), against Cycles on the CPU.
+add_test(NAME test_blender_addon
+  COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider -W ignore::DeprecationWarning ${PROJECT_SOURCE_DIR}/plugins/blender/tests)
+set_tests_properties(test_blender_addon PROPERTIES LABELS "blender" TIMEOUT 900
+  FIXTURES_REQUIRED python_binding ENVIRONMENT "LG_TEST_DATA=${LG_TEST_DATA}")

@@ -1,7 +1,7 @@
 """Fits the defaults of the multiple-scattering look on the procedural cloud only, against the
 Mitsuba reference: for each MS density scale (scatter_density_scale, a graph parameter) and
 mask power (scatter_mask_power), the best scatter_scale in closed form (our MS term is linear
-in it: s = <m, r> / <m, m>, r = full − single-scattering reference) at MSG factors 2 and 4, and
+in it: s = <m, r> / <m, m>, r = full − single-scattering reference) at the default MSG factor, and
 the residual relative RMSE of the multiple-scattering term. Writes bench/out/trade/calibration.json.
 
     .venv/bin/python bench/trade/calibrate.py [--iterations 50] [--ref-spp 2048]
@@ -18,9 +18,9 @@ import numpy as np
 import lightgraph as lg
 import scenes
 
-DENSITY_SCALES = (0.2, 0.35, 0.7, 1.0, 1.5, 2.5, 4.0)
+DENSITY_SCALES = (0.35, 0.7, 1.0, 1.5, 2.5)
 MASK_POWERS = (0.0, 0.25, 1.0, 2.0, 4.0)
-GRID_FACTORS = (2, 4)
+GRID_FACTORS = (4,)
 
 
 def main() -> None:

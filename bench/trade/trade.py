@@ -166,6 +166,8 @@ def main() -> None:
     parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire"])
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
+    parser.add_argument("--replot", type=Path, metavar="RESULTS_JSON",
+                        help="only redraw the plot and table from a results.json of an earlier run")
     args = parser.parse_args()
     if args.quick:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = [1, 5], [2], [1, 4, 16], 64, 0.25
@@ -173,13 +175,19 @@ def main() -> None:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = (
             [1, 5, 25, 100, 500], [1, 2, 5], [1, 4, 16, 64, 256], None, 1.0)
     args.samples = 4
+    stem = "trade-quick" if args.quick else "trade"
+    target = args.out if args.quick else args.docs
+    if args.replot:
+        results = json.loads(args.replot.read_text())
+        plot(results, target / f"{stem}.png")
+        (args.out / f"{stem}-table.md").write_text(table(results, args))
+        print(f"wrote {target / (stem + '.png')} and {args.out / (stem + '-table.md')}")
+        return
     ctx = lg.Context()
     all_studies = scenes.studies(scale)
     results = [run_scene(ctx, all_studies[name], args, args.out / "cache") for name in args.scenes]
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "results.json").write_text(json.dumps(results, indent=1))
-    stem = "trade-quick" if args.quick else "trade"
-    target = args.out if args.quick else args.docs
     plot(results, target / f"{stem}.png")
     (args.out / f"{stem}-table.md").write_text(table(results, args))
     print(f"wrote {target / (stem + '.png')} and {args.out / (stem + '-table.md')}")

@@ -280,7 +280,8 @@ json toScene(const Settings& s) {
                  {"step", s.shadowStep},
                  {"scatter_density_scale", s.scatterDensityScale},
                  {"scatter_density_min", s.scatterDensityMin / h}}},
-               {"bake", {{"grid_factor", s.gridFactor}, {"points_per_kernel", s.pointsPerKernel}}}};
+               {"bake", {{"grid_factor", s.gridFactor}, {"points_per_kernel", s.pointsPerKernel},
+                         {"energy_model", "conserve"}}}};
     return {{"volume", {{"file", s.vdbIn}}}, {"shading", shading}, {"lights", s.lights},     {"camera", camera},
             {"render", render},              {"multiple_scattering", ms}, {"output", {{"exr", s.exrOut}, {"aov_naming", "legacy"}}}};
 }

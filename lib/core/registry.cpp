@@ -67,7 +67,7 @@ std::vector<ParamSpec> buildRegistry() {
                    "Emission-grid value mapped to ramp position 0."),
         floatParam("shading", "emission_temperature_max", 1.0, -kBig, kBig, false,
                    "Emission-grid value mapped to ramp position 1 (must exceed the minimum)."),
-        floatParam("shading", "scatter_scale", 2.4, 0, kBig, false,
+        floatParam("shading", "scatter_scale", 1.27, 0, kBig, false,
                    "Multiplier of multiple scattering read from the multiple-scattering grid (default "
                    "fitted against a path tracer on the procedural cloud, docs/trade.md)."),
         float3Param("shading", "scatter_tint", {1, 1, 1}, 0, kBig,
@@ -127,6 +127,12 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("msg", "cutoff", 0.005, 0, 0.5, false,
                    "Transmittance below which vertex shadow rays continue only by Russian roulette."),
         intParam("msg", "seed", 0, 0, kMaxInt, "Seed of vertex lighting."),
+        stringParam("msg", "energy_model", "escape",
+                    "Light diffusion carries: 'escape' — what a vertex's scattered light feeds in all later "
+                    "orders, L·P/(1 − albedo·P), P the chance it meets the medium again; 'conserve' — all "
+                    "received light, as the original LightGraph."),
+        intParam("msg", "escape_directions", 16, 1, 1024,
+                 "Directions per vertex that estimate the chance P of scattering again (energy_model escape)."),
 
         // --- light: lg_light_create
         float3Param("light", "direction", {0, -1, 0}, -kBig, kBig,

@@ -29,6 +29,11 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
     s.lightSampleScale = int(p.getInt("light_sample_scale"));
     s.cutoff = float(p.getFloat("cutoff"));
     s.seed = uint32_t(p.getInt("seed"));
+    const std::string model = p.getString("energy_model");
+    if (model != "escape" && model != "conserve")
+        fail(Status::InvalidArgument, "parameter 'energy_model' is '" + model + "': use 'escape' or 'conserve'");
+    s.escapeEnergy = model == "escape";
+    s.escapeDirections = int(p.getInt("escape_directions"));
     return s;
 }
 
@@ -71,6 +76,27 @@ public:
         Rgb result = sum * shading_.albedo;
         if (emission_) result += emitted(p, index);
         return result;
+    }
+
+    // The factor P/(1 − αP) per channel of the light that light scattered at p feeds in all later
+    // orders, P = 1 − mean transmittance to outside over stratified uniform directions.
+    Rgb laterOrders(const Vec3& p, RandomStream& rng) {
+        const openvdb::Vec3d index = map_.position(p);
+        const int n = bake_.escapeDirections;
+        Rgb escaped;
+        for (int d = 0; d < n; ++d) {
+            const double z = 1 - 2 * (d + double(rng.uniform())) / n;  // stratified in cos θ
+            const double phi = 2 * kPi * double(rng.uniform()), s = std::sqrt(std::max(0.0, 1 - z * z));
+            const Vec3 direction(s * std::cos(phi), s * std::sin(phi), z);
+            const auto r = shadows_.march(index, map_.direction(direction), kFarDistance, rng);
+            escaped += ShadowMarcher::transmittance(r, shading_.extinction);
+        }
+        Rgb factor;
+        for (int c = 0; c < 3; ++c) {
+            const float meets = std::clamp(1.0f - escaped[c] / float(n), 0.0f, 1.0f);
+            factor[c] = meets / std::max(1.0f - shading_.albedo[c] * meets, 1e-3f);
+        }
+        return factor;
     }
 
 private:
@@ -180,7 +206,8 @@ std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
         << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << b.gridFactor
         << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight
         << " points_per_cell=" << b.pointsPerCell << " light_sample_scale=" << b.lightSampleScale
-        << " cutoff=" << b.cutoff << " msg_seed=" << b.seed;
+        << " cutoff=" << b.cutoff << " msg_seed=" << b.seed
+        << " energy_model=" << (b.escapeEnergy ? "escape" : "conserve") << " escape_directions=" << b.escapeDirections;
     return out.str();
 }
 
@@ -282,6 +309,8 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
                     if (p % 64 == 63 && !progress.advance(64)) return;
                     RandomStream rng(hashKey(settings.seed, uint64_t(graph.settings.firstIteration + i), uint64_t(p)));
                     v.received[p] = lighter.light(it.points[p], rng);
+                    if (settings.escapeEnergy && !v.received[p].isBlack())
+                        v.received[p] = v.received[p] * lighter.laterOrders(it.points[p], rng);
                 }
                 progress.advance(it.points.size() % 64);
                 const auto t1 = clock::now();

@@ -26,6 +26,12 @@ struct BakeSettings {
     int lightSampleScale = 10;   // environment samples per vertex = scale x samples (if samples > 1)
     float cutoff = 0.005f;       // vertex shadow rays: Russian roulette below this transmittance
     uint32_t seed = 0;
+    // How much light diffusion carries. Conserve (the original): all light a vertex receives,
+    // as if none escaped the volume. Escape: the light of every order after the first that a
+    // vertex's scattered light feeds, L·P/(1 − αP), with P the probability that light scattered
+    // there meets the medium again (1 − mean transmittance to outside over escapeDirections).
+    bool escapeEnergy = true;
+    int escapeDirections = 16;
 
     static BakeSettings fromParams(const ParamReader& params);
 };

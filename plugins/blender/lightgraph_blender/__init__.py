@@ -36,18 +36,31 @@ _GRAPHS: Dict[Tuple, Any] = {}
 _STATS = {"graphs_built": 0, "bakes": 0}
 
 
+def _default(scope: str, name: str, fallback):
+    """The library's default (its registry), so the add-on follows the calibrated defaults."""
+    try:
+        import lightgraph
+
+        return type(fallback)(lightgraph.parameters(scope)[name].default)
+    except Exception:  # the panel still registers without the binding; baking reports it
+        return fallback
+
+
 class LightGraphSettings(bpy.types.PropertyGroup):
     iterations: bpy.props.IntProperty(name="Iterations", default=25, min=1, max=100000,
                                       description="LightGraph iterations (random graphs): more is smoother")
-    points_per_kernel: bpy.props.IntProperty(name="Points per Kernel", default=3, min=1, max=1000)
-    scatter_density_scale: bpy.props.FloatProperty(name="MS Density Scale", default=1.0, min=0.0, soft_max=4.0,
+    points_per_kernel: bpy.props.IntProperty(name="Points per Kernel", default=_default("msg", "points_per_kernel", 3),
+                                             min=1, max=1000)
+    scatter_density_scale: bpy.props.FloatProperty(name="MS Density Scale",
+                                                   default=_default("graph", "scatter_density_scale", 1.0), min=0.0, soft_max=4.0,
                                                    description="Density multiplier of the medium light diffuses through")
-    scatter_density_min: bpy.props.FloatProperty(name="MS Density Minimum", default=0.025, min=0.0, soft_max=1.0)
-    grid_factor: bpy.props.IntProperty(name="Grid Factor", default=4, min=1, max=64,
+    scatter_density_min: bpy.props.FloatProperty(name="MS Density Minimum",
+                                                 default=_default("graph", "scatter_density_min", 0.025), min=0.0, soft_max=1.0)
+    grid_factor: bpy.props.IntProperty(name="Grid Factor", default=_default("msg", "grid_factor", 4), min=1, max=64,
                                        description="Multiple-scattering voxel size in density voxels")
-    mask_power: bpy.props.FloatProperty(name="Mask Power", default=1.0, min=0.0, max=16.0,
+    mask_power: bpy.props.FloatProperty(name="Mask Power", default=_default("shading", "scatter_mask_power", 1.0), min=0.0, max=16.0,
                                         description="Exponent of the density mask clamp(density, 0, 1)^p")
-    scale: bpy.props.FloatProperty(name="Scale", default=2.4, min=0.0, soft_max=10.0,
+    scale: bpy.props.FloatProperty(name="Scale", default=_default("shading", "scatter_scale", 1.27), min=0.0, soft_max=10.0,
                                    description="Multiplier of the multiple scattering")
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
     source_path: bpy.props.StringProperty(name="Source", subtype="FILE_PATH",

@@ -47,6 +47,26 @@ def tiles(width: int, height: int, tile_size: int) -> List[Tuple[int, int, int, 
 
 # --- On the workers -----------------------------------------------------------------------
 
+_CONTEXT = None
+
+
+def _context():
+    """This worker process's context, with as many library threads as Dask gives the worker
+    (so a cluster's thread budget is what Dask says, not every core per worker)."""
+    global _CONTEXT
+    if _CONTEXT is None:
+        from .context import Context
+
+        try:
+            from distributed import get_worker
+
+            threads = int(get_worker().state.nthreads)
+        except (ImportError, ValueError, AttributeError):
+            threads = 0
+        _CONTEXT = Context(threads=threads)
+    return _CONTEXT
+
+
 def _render_tile_task(scene: Scene, camera: Camera, msg: Optional[Msg], width: int, height: int,
                       tile: Tuple[int, int, int, int], aovs: Tuple[str, ...], params: Dict[str, Any],
                       fault: Optional[str] = None) -> Tuple[Tuple[int, int, int, int], Dict[str, np.ndarray]]:
@@ -54,7 +74,7 @@ def _render_tile_task(scene: Scene, camera: Camera, msg: Optional[Msg], width: i
         _inject_fault(fault)
     x0, y0, tw, th = tile
     out = allocate(tw, th, aovs)
-    render_tile(scene, camera, width, height, x0, y0, out, msg=msg, **params)
+    render_tile(scene, camera, width, height, x0, y0, out, msg=msg, context=_context(), **params)
     return tile, out
 
 
@@ -90,20 +110,26 @@ def _bake_piece_task(scene: Scene, first: int, count: int, graph_params: Dict[st
         if graph is not None:
             _GRAPHS.move_to_end(key)
     if graph is None:
-        graph = Graph(scene, **params)
+        graph = Graph(scene, context=_context(), **params)
         with _GRAPHS_LOCK:
             _GRAPHS[key] = graph
             while len(_GRAPHS) > _GRAPHS_KEPT:
                 _GRAPHS.popitem(last=False)
     # The kept graph belongs to the volume this process opened first: bake over that same volume.
     lit = scene if graph.scene.volume is scene.volume else Scene(graph.scene.volume, scene.lights, **scene.shading)
-    msg = Msg.bake(graph, lit, **msg_params)
+    msg = Msg.bake(graph, lit, context=_context(), **msg_params)
     return [msg.iteration_vertices(i) for i in range(count)]
 
 
 def graphs_kept() -> int:
     """Graphs this process keeps for re-bakes (run on a worker with client.run)."""
     return len(_GRAPHS)
+
+
+def forget_graphs() -> None:
+    """Drops the graphs this process keeps (client.run(forget_graphs) on every worker)."""
+    with _GRAPHS_LOCK:
+        _GRAPHS.clear()
 
 
 # --- On the client ------------------------------------------------------------------------

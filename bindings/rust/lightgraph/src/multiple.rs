@@ -117,6 +117,62 @@ impl Msg {
         check(unsafe { sys::lg_msg_write(self.raw(), path.as_ptr()) })
     }
 
+    /// Writes the "ms" grid together with the volume's density (and emission) grids: one .vdb a
+    /// host such as Cycles loads as a volume with the attribute "ms".
+    pub fn write_with_volume(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        check(unsafe { sys::lg_msg_write_with_volume(self.raw(), path.as_ptr()) })
+    }
+
+    /// The vertices of one iteration after diffusion: (positions, diffused light), for merging
+    /// a bake split across processes (see `from_vertices`).
+    pub fn iteration_vertices(&self, iteration: usize) -> Result<(Vec<[f64; 3]>, Vec<[f32; 3]>)> {
+        let mut count = 0usize;
+        check(unsafe { sys::lg_msg_iteration_vertices(self.raw(), iteration, &mut count, ptr::null_mut(), ptr::null_mut()) })?;
+        let (mut positions, mut diffused) = (vec![[0.0f64; 3]; count], vec![[0.0f32; 3]; count]);
+        check(unsafe {
+            sys::lg_msg_iteration_vertices(
+                self.raw(),
+                iteration,
+                &mut count,
+                positions.as_flattened_mut().as_mut_ptr(),
+                diffused.as_flattened_mut().as_mut_ptr(),
+            )
+        })?;
+        Ok((positions, diffused))
+    }
+
+    /// Rasterises per-iteration vertex results, in global iteration order, into one MSG:
+    /// bit-identical to baking all those iterations at once (graph parameter first_iteration
+    /// keys the pieces). Parameters of scope "msg".
+    pub fn from_vertices(
+        context: &Context,
+        scene: &Scene,
+        iterations: &[(Vec<[f64; 3]>, Vec<[f32; 3]>)],
+        params: Option<&Params>,
+    ) -> Result<Msg> {
+        if iterations.iter().any(|(p, d)| p.len() != d.len()) {
+            return Err(Error::invalid("an iteration has different numbers of positions and values"));
+        }
+        let counts: Vec<u64> = iterations.iter().map(|(p, _)| p.len() as u64).collect();
+        let positions: Vec<f64> = iterations.iter().flat_map(|(p, _)| p.as_flattened().iter().copied()).collect();
+        let diffused: Vec<f32> = iterations.iter().flat_map(|(_, d)| d.as_flattened().iter().copied()).collect();
+        let mut raw = ptr::null_mut();
+        check(unsafe {
+            sys::lg_msg_from_vertices(
+                context.raw(),
+                scene.raw(),
+                counts.len(),
+                counts.as_ptr(),
+                positions.as_ptr(),
+                diffused.as_ptr(),
+                raw_or_null(params),
+                &mut raw,
+            )
+        })?;
+        Ok(Msg::from_raw(raw))
+    }
+
     /// (voxel size, active voxels).
     pub fn info(&self) -> Result<(f64, u64)> {
         let (mut voxel, mut active) = (0.0, 0);

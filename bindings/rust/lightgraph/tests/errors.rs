@@ -132,6 +132,29 @@ fn msg_cache_round_trip_and_rebake_with_new_lights() {
 }
 
 #[test]
+fn split_bakes_merge_bit_identically() {
+    let ctx = Context::new().unwrap();
+    let r = reference_scene(&ctx); // 3 iterations, seed 7
+    let mut pieces = Vec::new();
+    for (first, count) in [(0, 2), (2, 1)] {
+        let params = Params::new().unwrap().set("iterations", count).unwrap().set("first_iteration", first).unwrap()
+            .set("seed", 7).unwrap();
+        let graph = Graph::new(&ctx, &r.scene, Some(&params)).unwrap();
+        let msg = Msg::bake(&ctx, &graph, None, None).unwrap();
+        for i in 0..count as usize {
+            pieces.push(msg.iteration_vertices(i).unwrap());
+        }
+    }
+    let merged = Msg::from_vertices(&ctx, &r.scene, &pieces, None).unwrap();
+    let points = lattice();
+    let (mut a, mut b) = (vec![[0.0f32; 3]; 125], vec![[0.0f32; 3]; 125]);
+    r.msg.sample_batch(Quantity::Radiance, &points, &mut a).unwrap();
+    merged.sample_batch(Quantity::Radiance, &points, &mut b).unwrap();
+    assert_eq!(bits(a.as_flattened()), bits(b.as_flattened()));
+    assert_eq!(Msg::from_vertices(&ctx, &r.scene, &[], None).unwrap_err().status(), Status::InvalidArgument);
+}
+
+#[test]
 fn progress_cancels_and_objects_stay_valid() {
     let mut ctx = Context::new().unwrap();
     let r = reference_scene(&ctx);
