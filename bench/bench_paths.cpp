@@ -41,17 +41,29 @@ int main(int argc, char** argv) {
     const double sigma[3] = {1.6, 1.6, 1.6};  // default extinction: absorption 0.1 + scattering 1.5
     using clock = std::chrono::steady_clock;
 
-    // Ours: Dijkstra + transmittances for every pair and channel.
+    // Ours: Dijkstra + transmittances for every pair and channel, as the bake computes them
+    // (one float exp per pair when the extinction is grey, as here and by default).
     const auto t0 = clock::now();
     lg::DijkstraScratch scratch;
     std::vector<float> row;
     std::vector<float> ours(n * n * 3);
+    const bool grey = sigma[0] == sigma[1] && sigma[1] == sigma[2];
+    const float sigmaF[3] = {float(sigma[0]), float(sigma[1]), float(sigma[2])};
     for (size_t s = 0; s < n; ++s) {
         lg::shortestDepths(graph, int(s), row, scratch);
-        for (size_t t = 0; t < n; ++t)
-            for (int c = 0; c < 3; ++c) ours[(s * n + t) * 3 + c] = float(std::exp(-sigma[c] * double(row[t])));
+        float* out = &ours[s * n * 3];
+        for (size_t t = 0; t < n; ++t) {
+            if (grey) {
+                out[3 * t] = out[3 * t + 1] = out[3 * t + 2] = std::exp(-sigmaF[0] * row[t]);
+            } else {
+                for (int c = 0; c < 3; ++c) out[3 * t + c] = std::exp(-sigmaF[c] * row[t]);
+            }
+        }
     }
     const auto t1 = clock::now();
+    // Dijkstra alone, for the split of the time above.
+    for (size_t s = 0; s < n; ++s) lg::shortestDepths(graph, int(s), row, scratch);
+    const auto t1b = clock::now();
 
     // The original: W_ij = edge transmittance, then W_ij = max(W_ij, W_ik W_kj) per channel.
     std::vector<double> w(n * n * 3, 0.0);
@@ -77,18 +89,18 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) w[(i * n + i) * 3 + c] = 1;
     const auto t2 = clock::now();
-
     const std::vector<float> oracle = lg::floydWarshall(graph);
     const auto t3 = clock::now();
 
     double worst = 0;  // the two transmittance matrices agree
     for (size_t k = 0; k < n * n * 3; ++k) worst = std::max(worst, std::fabs(double(ours[k]) - w[k]));
     const double dijkstra = std::chrono::duration<double>(t1 - t0).count();
-    const double original = std::chrono::duration<double>(t2 - t1).count();
+    const double original = std::chrono::duration<double>(t2 - t1b).count();
     const double minPlus = std::chrono::duration<double>(t3 - t2).count();
     std::printf("graph: %d vertices, %d edges; largest transmittance difference %.2g (oracle[0][n-1] %.3f)\n",
                 vertices, edgeCount, worst, double(oracle[n - 1]));
-    std::printf("Dijkstra + RGB transmittances:          %.4f s\n", dijkstra);
+    std::printf("Dijkstra + RGB transmittances:          %.4f s  (Dijkstra alone %.4f s)\n", dijkstra,
+                std::chrono::duration<double>(t1b - t1).count());
     std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than Dijkstra)\n", original,
                 original / dijkstra);
     std::printf("min-plus Floyd-Warshall (test oracle):  %.4f s  (%.1fx slower than Dijkstra)\n", minPlus,
