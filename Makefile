@@ -38,9 +38,11 @@ bench-trade: deps build
 	.venv/bin/python bench/trade/trade.py
 
 # The C test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on).
+# -FA python_binding: the CLI tests use the venv's binding as built by `make test`; an
+# instrumented library cannot be loaded into an uninstrumented Python.
 test-asan: deps
 	$(MAKE) BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=address build
-	ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -L '^(c|cli)$$'
+	ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -L '^(c|cli)$$' -FA python_binding
 
 test-tsan: deps
 	$(MAKE) BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=thread build
