@@ -171,32 +171,44 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
         std::ifstream probe(path, std::ios::binary);
         if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
     }
-    openvdb::GridPtrVecPtr all;
+    // Only the grids asked for are read: descriptors and metadata first (names and types), then
+    // those grids' trees — not every grid in the file (faster for multi-grid caches, and a
+    // corrupt grid we do not use cannot fail the open).
+    openvdb::GridBase::Ptr densityBase, emissionBase;
+    std::string available;
+    const std::string where = " in '" + path + "'";
     try {
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);
-        all = file.getGrids();
+        openvdb::GridBase::Ptr densityMeta, emissionMeta;
+        const openvdb::GridPtrVecPtr metadata = file.readAllGridMetadata();  // named: *temporary() would dangle
+        for (const auto& grid : *metadata) {
+            available += (available.empty() ? "" : ", ") + grid->getName();
+            if (grid->getName() == options.densityGrid && !densityMeta) densityMeta = grid;
+            if (!options.emissionGrid.empty() && grid->getName() == options.emissionGrid && !emissionMeta)
+                emissionMeta = grid;
+        }
+        if (!densityMeta)
+            fail(Status::NotFound, "no grid named '" + options.densityGrid + "'" + where +
+                                       " (grids: " + (available.empty() ? "none" : available) + ")");
+        if (!emissionMeta && options.emissionRequired)
+            fail(Status::NotFound, "no emission grid named '" + options.emissionGrid + "'" + where +
+                                       " (grids: " + available + ")");
+        // Refuse a wrong value type before reading its tree.
+        asFloatGrid(densityMeta, "grid '" + options.densityGrid + "'" + where);
+        if (emissionMeta) asFloatGrid(emissionMeta, "grid '" + options.emissionGrid + "'" + where);
+        densityBase = file.readGrid(options.densityGrid);
+        if (emissionMeta) emissionBase = file.readGrid(options.emissionGrid);
+        if (!densityBase || (emissionMeta && !emissionBase))
+            fail(Status::Format, "'" + path + "': a grid listed in the file could not be read");
         file.close();
+    } catch (const Error&) {
+        throw;
     } catch (const openvdb::Exception& e) {
         fail(Status::Format, "'" + path + "' is not a readable OpenVDB file: " + e.what());
     } catch (const std::exception& e) {
         fail(Status::Format, "'" + path + "' could not be read as an OpenVDB file: " + e.what());
     }
-    openvdb::GridBase::Ptr densityBase, emissionBase;
-    std::string available;
-    for (const auto& grid : *all) {
-        available += (available.empty() ? "" : ", ") + grid->getName();
-        if (grid->getName() == options.densityGrid && !densityBase) densityBase = grid;
-        if (!options.emissionGrid.empty() && grid->getName() == options.emissionGrid && !emissionBase)
-            emissionBase = grid;
-    }
-    const std::string where = " in '" + path + "'";
-    if (!densityBase)
-        fail(Status::NotFound, "no grid named '" + options.densityGrid + "'" + where +
-                                   " (grids: " + (available.empty() ? "none" : available) + ")");
-    if (!emissionBase && options.emissionRequired)
-        fail(Status::NotFound, "no emission grid named '" + options.emissionGrid + "'" + where +
-                                   " (grids: " + available + ")");
     auto density = asFloatGrid(densityBase, "grid '" + options.densityGrid + "'" + where);
     validateGrid(*density, "grid '" + options.densityGrid + "'" + where);
     openvdb::FloatGrid::Ptr emission;
