@@ -8,7 +8,7 @@ function(lg_c_test name)
   target_compile_options(${name} PRIVATE ${LG_WARNINGS})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "c" TIMEOUT 600
-    ENVIRONMENT "LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP};LG_FIXTURES=${LG_FIXTURE_DIR}")
+    ENVIRONMENT "LG_TEST_DATA=${LG_TEST_DATA};LG_TEST_TMP=${LG_TEST_TMP};LG_FIXTURES=${LG_FIXTURE_DIR};LG_REGRESSIONS=${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
 endfunction()
 
 lg_c_test(test_physics)

@@ -315,6 +315,39 @@ static void dense_export_round_trips(void** state) {
     lg_volume_release(volume);
 }
 
+/* Regression (fuzz_vdb): a VDB whose vec3 grid "ms" claims a 39-petabyte compressed block.
+ * OpenVDB allocates what the file claims; the library must turn that into a clear error, and
+ * lg_volume_open must not even read a grid it does not need. */
+static void a_vdb_claiming_petabytes_is_refused(void** state) {
+    char path[1024];
+    lg_volume* volume = NULL;
+    lg_vdb_info* info = NULL;
+    lg_msg* msg = NULL;
+    lg_scene* scene = NULL;
+    const char* source = getenv("LG_REGRESSIONS");
+    (void)state;
+    snprintf(path, sizeof path, "%s/vdb_blosc_claims_39PB.vdb", source ? source : ".");
+    LG_EXPECT_ERROR(lg_volume_open(ctx, path, NULL, &volume), LG_ERROR_NOT_FOUND, "grids: ms");
+#if defined(__SANITIZE_ADDRESS__)
+    /* AddressSanitizer aborts on the claimed allocation instead of throwing std::bad_alloc as
+     * the production allocator does, so the reads of that grid run only without it. */
+    (void)info;
+    (void)msg;
+    (void)scene;
+#else
+    LG_EXPECT_ERROR(lg_vdb_inspect(ctx, path, &info), LG_ERROR_FORMAT, "bad_alloc");
+    {
+        const double origin[3] = {0, 0, 0};
+        const float one = 1.0f;
+        LG_CHECK(lg_volume_create_dense(ctx, &one, NULL, 1, 1, 1, 1.0, origin, &volume));
+        LG_CHECK(lg_scene_create(ctx, volume, NULL, 0, NULL, &scene));
+        LG_EXPECT_ERROR(lg_msg_read(ctx, scene, path, &msg), LG_ERROR_FORMAT, "not a readable OpenVDB file");
+        lg_scene_release(scene);
+        lg_volume_release(volume);
+    }
+#endif
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(opens_mantaflow_plume),
@@ -327,6 +360,7 @@ int main(void) {
         cmocka_unit_test(empty_volume_renders_transparent),
         cmocka_unit_test(procedural_cloud_is_deterministic),
         cmocka_unit_test(dense_export_round_trips),
+        cmocka_unit_test(a_vdb_claiming_petabytes_is_refused),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }
