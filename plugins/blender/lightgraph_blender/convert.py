@@ -28,6 +28,10 @@ def principled_volume(material) -> Optional[Any]:
 
 def shading_of(node) -> Dict[str, Any]:
     """Our shading parameters for a Principled Volume node (grid value x Density = our density)."""
+    linked = [name for name in ("Color", "Density", "Absorption Color") if node.inputs[name].is_linked]
+    if linked:
+        raise ValueError(f"the Principled Volume's {', '.join(linked)} input is driven by nodes: LightGraph "
+                         "needs constant values there (the grid gives the spatial variation)")
     color = tuple(float(c) for c in node.inputs["Color"].default_value[:3])
     absorption_color = tuple(float(c) for c in node.inputs["Absorption Color"].default_value[:3])
     absorption = tuple(max(1.0 - c, 0.0) * max(1.0 - math.sqrt(max(a, 0.0)), 0.0)

@@ -158,6 +158,12 @@ def test_moving_the_sun_rebakes_over_the_kept_graph(registered, tmp_path):
     scene.objects["sun"].rotation_euler = (math.radians(30), 0.0, math.radians(120))
     second = addon.bake(bpy.context, obj)
     assert second["graph_reused"] and second["graph_seconds"] < 0.1 * max(first["graph_seconds"], 1e-3) + 0.01
+    tree = obj.active_material.node_tree
+    node = convert.principled_volume(obj.active_material)
+    value = tree.nodes.new("ShaderNodeValue")
+    tree.links.new(value.outputs[0], node.inputs["Density"])
+    with pytest.raises(ValueError, match="Density input is driven by nodes"):
+        addon.bake(bpy.context, obj)
     with pytest.raises(ValueError, match="Principled Volume"):
-        obj.active_material.node_tree.nodes.clear()
+        tree.nodes.clear()
         addon.bake(bpy.context, obj)
