@@ -64,6 +64,15 @@ int main(int argc, char** argv) {
     // Dijkstra alone, for the split of the time above.
     for (size_t s = 0; s < n; ++s) lg::shortestDepths(graph, int(s), row, scratch);
     const auto t1b = clock::now();
+    // As create-graph runs it: paths whose transmittance falls below path_cutoff (1e-6) carry no
+    // light, so the search stops at that depth (the same pairs above the cutoff, exactly).
+    const double cutoffDepth = -std::log(1e-6) / sigma[0];
+    size_t kept = 0;
+    for (size_t s = 0; s < n; ++s) {
+        lg::shortestDepths(graph, int(s), row, scratch, cutoffDepth);
+        for (size_t t = 0; t < n; ++t) kept += row[t] != lg::kUnreachable;
+    }
+    const auto t1c = clock::now();
 
     // The original: W_ij = edge transmittance, then W_ij = max(W_ij, W_ik W_kj) per channel.
     std::vector<double> w(n * n * 3, 0.0);
@@ -95,14 +104,18 @@ int main(int argc, char** argv) {
     double worst = 0;  // the two transmittance matrices agree
     for (size_t k = 0; k < n * n * 3; ++k) worst = std::max(worst, std::fabs(double(ours[k]) - w[k]));
     const double dijkstra = std::chrono::duration<double>(t1 - t0).count();
-    const double original = std::chrono::duration<double>(t2 - t1b).count();
+    const double original = std::chrono::duration<double>(t2 - t1c).count();
+    const double withCutoff = std::chrono::duration<double>(t1c - t1b).count();
     const double minPlus = std::chrono::duration<double>(t3 - t2).count();
     std::printf("graph: %d vertices, %d edges; largest transmittance difference %.2g (oracle[0][n-1] %.3f)\n",
                 vertices, edgeCount, worst, double(oracle[n - 1]));
     std::printf("Dijkstra + RGB transmittances:          %.4f s  (Dijkstra alone %.4f s)\n", dijkstra,
                 std::chrono::duration<double>(t1b - t1).count());
-    std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than Dijkstra)\n", original,
-                original / dijkstra);
+    std::printf("Dijkstra with the path cutoff (as create-graph): %.4f s, %.0f%% of the pairs within it\n",
+                withCutoff, 100.0 * double(kept) / double(n * n));
+    std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than Dijkstra + transmittances, "
+                "%.1fx slower than Dijkstra with the cutoff)\n",
+                original, original / dijkstra, original / withCutoff);
     std::printf("min-plus Floyd-Warshall (test oracle):  %.4f s  (%.1fx slower than Dijkstra)\n", minPlus,
                 minPlus / dijkstra);
     return 0;
