@@ -5,6 +5,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=$(cd "${1:-build}" && pwd)
 # No build isolation: setuptools and cffi come from requirements.txt, so no download here.
-LIGHTGRAPH_BUILD_DIR="$BUILD_DIR" .venv/bin/python -m pip install -q --no-build-isolation --no-deps \
-  --force-reinstall ./bindings/python 2>&1 | grep -v -i "warn\|beta" || true
+# A fresh extension every time: setuptools would otherwise reuse an earlier build's object,
+# linked against whichever library directory that build was given.
+rm -rf bindings/python/build
+# setuptools' deprecation chatter is dropped from the output, never pip's exit status.
+if ! output=$(LIGHTGRAPH_BUILD_DIR="$BUILD_DIR" .venv/bin/python -m pip install -q --no-build-isolation --no-deps \
+    --force-reinstall ./bindings/python 2>&1); then
+  echo "$output" >&2
+  exit 1
+fi
+echo "$output" | grep -v -i "warn\|beta\|^ *\*\|^ *!!\|^ *$" || true
 .venv/bin/python -c "import lightgraph; print('lightgraph', lightgraph.__version__, 'installed')"

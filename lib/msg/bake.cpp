@@ -224,6 +224,12 @@ void checkCompatible(const Scene& graphScene, const Scene& lights) {
              "absorption or scattering; build a new graph for it");
 }
 
+// Bytes of the MSG grid: active density voxels over F^3, dilated (about x8), plus a leaf.
+double msgGridBytes(const Volume& volume, const BakeSettings& settings) {
+    const double voxels = double(volume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    return voxels * sizeof(Rgb);
+}
+
 // Aggregation in iteration order, then the kernel estimate at every active MSG voxel (§3.9–3.11).
 std::unique_ptr<MsgGrid> rasterize(const Context& context, const Volume& volume, const std::vector<VertexLight>& vertices,
                                    const BakeSettings& settings, double& radius) {
@@ -288,8 +294,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     size_t totalPoints = 0;
     for (const GraphIteration& it : graph.iterations) totalPoints += it.points.size();
     const Volume& bakeVolume = *lights->volume;
-    const double msgVoxels = double(bakeVolume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
-    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
+    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgGridBytes(bakeVolume, settings),
                         "baking " + std::to_string(totalPoints) + " graph vertices");
     // Units: one per vertex lit, one per vertex diffused, and the rasterisation as one pass.
     Progress progress(context, "bake", 2 * uint64_t(totalPoints) + 1);
@@ -360,8 +365,7 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
         totalPoints += v.positions.size();
     }
     const Volume& volume = *scene->volume;
-    const double msgVoxels = double(volume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
-    context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgVoxels * sizeof(Rgb),
+    context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgGridBytes(volume, settings),
                         "rasterising " + std::to_string(totalPoints) + " graph vertices");
     Progress progress(context, "rasterize", 1);
     const auto t0 = clock::now();

@@ -199,8 +199,6 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
         if (emissionMeta) asFloatGrid(emissionMeta, "grid '" + options.emissionGrid + "'" + where);
         densityBase = file.readGrid(options.densityGrid);
         if (emissionMeta) emissionBase = file.readGrid(options.emissionGrid);
-        if (!densityBase || (emissionMeta && !emissionBase))
-            fail(Status::Format, "'" + path + "': a grid listed in the file could not be read");
         file.close();
     } catch (const Error&) {
         throw;

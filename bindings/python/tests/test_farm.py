@@ -30,7 +30,7 @@ def cloud():
     return scene, camera
 
 
-def test_objects_pickle_as_how_they_were_made(cloud, tmp):
+def test_objects_pickle_as_how_they_were_made(cloud):
     scene, camera = cloud
     again = pickle.loads(pickle.dumps(scene))
     assert again.volume.active_voxels == scene.volume.active_voxels

@@ -69,7 +69,6 @@ def build_scene(tmp_path):
     scene.render.image_settings.file_format = "OPEN_EXR"
     scene.render.image_settings.color_depth = "32"
     scene.view_settings.view_transform = "Standard"
-    bpy.data.filepath  # unsaved: the add-on writes next to bpy.app.tempdir
     return scene, obj
 
 
