@@ -1,5 +1,9 @@
-// All-pairs least-occluded paths of one real graph (a PLY from bench_multiple), in one run:
-//  - ours: Dijkstra from every vertex on density depth, then RGB transmittances exp(-σ_t d);
+// All-pairs least-occluded paths of one real graph (a PLY from bench_multiple), in one run, each
+// timed as the best of three:
+//  - ours, as create-graph and the bake run it: the all-pairs solve (Dijkstra from every vertex,
+//    reusing earlier rows) on density depth with the path cutoff, then one exp per pair
+//    (grey extinction, as by default), written out as the full n x n RGB matrix;
+//  - plain Dijkstra from every vertex, without and with the cutoff, for comparison;
 //  - the original's algorithm (SPEC §3.6): max-product Floyd-Warshall on an n x n RGB matrix
 //    of edge transmittances, per channel, skipping all-zero entries;
 //  - our min-plus Floyd-Warshall on depth (the tests' oracle: one channel, vectorisable).
@@ -9,11 +13,28 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "graph/shortest_paths.h"
+
+namespace {
+
+// Best of three runs of `work`, in seconds.
+template <typename F>
+double bestOfThree(F&& work) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int run = 0; run < 3; ++run) {
+        const auto t0 = std::chrono::steady_clock::now();
+        work();
+        best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     if (argc != 2) {
@@ -39,84 +60,80 @@ int main(int argc, char** argv) {
     const lg::SparseGraph graph(vertices, edges);
     const size_t n = size_t(vertices);
     const double sigma[3] = {1.6, 1.6, 1.6};  // default extinction: absorption 0.1 + scattering 1.5
-    using clock = std::chrono::steady_clock;
+    // create-graph's default path_cutoff (1e-6): paths below it carry no light, so searches stop there.
+    const double cutoffDepth = -std::log(1e-6) / sigma[0];
 
-    // Ours: Dijkstra + transmittances for every pair and channel, as the bake computes them
-    // (one float exp per pair when the extinction is grey, as here and by default).
-    const auto t0 = clock::now();
+    std::vector<float> packed, ours(n * n * 3);
+    lg::AllPairsScratch pairScratch;
+    const double solve = bestOfThree([&] { lg::allPairsDepths(graph, cutoffDepth, packed, pairScratch); });
+    const double solveAndExp = bestOfThree([&] {
+        lg::allPairsDepths(graph, cutoffDepth, packed, pairScratch);
+        const float sigmaGrey = float(sigma[0]);
+        for (size_t i = 0; i < n; ++i) {
+            float* diagonal = &ours[(i * n + i) * 3];
+            diagonal[0] = diagonal[1] = diagonal[2] = 1;
+            for (size_t j = i + 1; j < n; ++j) {
+                const float t = std::exp(-sigmaGrey * packed[lg::packedPairIndex(n, i, j)]);  // exp(-inf) = 0
+                float* ij = &ours[(i * n + j) * 3];
+                float* ji = &ours[(j * n + i) * 3];
+                ij[0] = ij[1] = ij[2] = ji[0] = ji[1] = ji[2] = t;
+            }
+        }
+    });
+    size_t kept = 0;
+    for (const float d : packed) kept += d != lg::kUnreachable;
+
     lg::DijkstraScratch scratch;
     std::vector<float> row;
-    std::vector<float> ours(n * n * 3);
-    const bool grey = sigma[0] == sigma[1] && sigma[1] == sigma[2];
-    const float sigmaF[3] = {float(sigma[0]), float(sigma[1]), float(sigma[2])};
-    for (size_t s = 0; s < n; ++s) {
-        lg::shortestDepths(graph, int(s), row, scratch);
-        float* out = &ours[s * n * 3];
-        for (size_t t = 0; t < n; ++t) {
-            if (grey) {
-                out[3 * t] = out[3 * t + 1] = out[3 * t + 2] = std::exp(-sigmaF[0] * row[t]);
-            } else {
-                for (int c = 0; c < 3; ++c) out[3 * t + c] = std::exp(-sigmaF[c] * row[t]);
-            }
-        }
-    }
-    const auto t1 = clock::now();
-    // Dijkstra alone, for the split of the time above.
-    for (size_t s = 0; s < n; ++s) lg::shortestDepths(graph, int(s), row, scratch);
-    const auto t1b = clock::now();
-    // As create-graph runs it: paths whose transmittance falls below path_cutoff (1e-6) carry no
-    // light, so the search stops at that depth (the same pairs above the cutoff, exactly).
-    const double cutoffDepth = -std::log(1e-6) / sigma[0];
-    size_t kept = 0;
-    for (size_t s = 0; s < n; ++s) {
-        lg::shortestDepths(graph, int(s), row, scratch, cutoffDepth);
-        for (size_t t = 0; t < n; ++t) kept += row[t] != lg::kUnreachable;
-    }
-    const auto t1c = clock::now();
+    const double dijkstra = bestOfThree([&] {
+        for (size_t s = 0; s < n; ++s) lg::shortestDepths(graph, int(s), row, scratch);
+    });
+    const double dijkstraCutoff = bestOfThree([&] {
+        for (size_t s = 0; s < n; ++s) lg::shortestDepths(graph, int(s), row, scratch, cutoffDepth);
+    });
 
     // The original: W_ij = edge transmittance, then W_ij = max(W_ij, W_ik W_kj) per channel.
-    std::vector<double> w(n * n * 3, 0.0);
-    for (const auto& e : edges)
-        for (int c = 0; c < 3; ++c)
-            w[(size_t(e.a) * n + size_t(e.b)) * 3 + c] = w[(size_t(e.b) * n + size_t(e.a)) * 3 + c] =
-                std::exp(-sigma[c] * double(e.depth));
-    const auto nonzero = [&](size_t i, size_t j) {
-        const double* v = &w[(i * n + j) * 3];
-        return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0;
-    };
-    for (size_t k = 0; k < n; ++k)
-        for (size_t i = 0; i < n; ++i) {
-            if (!nonzero(i, k)) continue;
-            for (size_t j = 0; j < n; ++j) {
-                if (!nonzero(k, j)) continue;
-                for (int c = 0; c < 3; ++c) {
-                    double& ij = w[(i * n + j) * 3 + c];
-                    ij = std::max(ij, w[(i * n + k) * 3 + c] * w[(k * n + j) * 3 + c]);
+    std::vector<double> w;
+    const double original = bestOfThree([&] {
+        w.assign(n * n * 3, 0.0);
+        for (const auto& e : edges)
+            for (int c = 0; c < 3; ++c)
+                w[(size_t(e.a) * n + size_t(e.b)) * 3 + c] = w[(size_t(e.b) * n + size_t(e.a)) * 3 + c] =
+                    std::exp(-sigma[c] * double(e.depth));
+        const auto nonzero = [&](size_t i, size_t j) {
+            const double* v = &w[(i * n + j) * 3];
+            return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0;
+        };
+        for (size_t k = 0; k < n; ++k)
+            for (size_t i = 0; i < n; ++i) {
+                if (!nonzero(i, k)) continue;
+                for (size_t j = 0; j < n; ++j) {
+                    if (!nonzero(k, j)) continue;
+                    for (int c = 0; c < 3; ++c) {
+                        double& ij = w[(i * n + j) * 3 + c];
+                        ij = std::max(ij, w[(i * n + k) * 3 + c] * w[(k * n + j) * 3 + c]);
+                    }
                 }
             }
-        }
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) w[(i * n + i) * 3 + c] = 1;
-    const auto t2 = clock::now();
-    const std::vector<float> oracle = lg::floydWarshall(graph);
-    const auto t3 = clock::now();
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c) w[(i * n + i) * 3 + c] = 1;
+    });
+    std::vector<float> oracle;
+    const double minPlus = bestOfThree([&] { oracle = lg::floydWarshall(graph); });
 
-    double worst = 0;  // the two transmittance matrices agree
+    // The two transmittance matrices agree, up to the cutoff (pairs below it are 0 in ours).
+    double worst = 0;
     for (size_t k = 0; k < n * n * 3; ++k) worst = std::max(worst, std::fabs(double(ours[k]) - w[k]));
-    const double dijkstra = std::chrono::duration<double>(t1 - t0).count();
-    const double original = std::chrono::duration<double>(t2 - t1c).count();
-    const double withCutoff = std::chrono::duration<double>(t1c - t1b).count();
-    const double minPlus = std::chrono::duration<double>(t3 - t2).count();
-    std::printf("graph: %d vertices, %d edges; largest transmittance difference %.2g (oracle[0][n-1] %.3f)\n",
-                vertices, edgeCount, worst, double(oracle[n - 1]));
-    std::printf("Dijkstra + RGB transmittances:          %.4f s  (Dijkstra alone %.4f s)\n", dijkstra,
-                std::chrono::duration<double>(t1b - t1).count());
-    std::printf("Dijkstra with the path cutoff (as create-graph): %.4f s, %.0f%% of the pairs within it\n",
-                withCutoff, 100.0 * double(kept) / double(n * n));
-    std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than Dijkstra + transmittances, "
-                "%.1fx slower than Dijkstra with the cutoff)\n",
-                original, original / dijkstra, original / withCutoff);
-    std::printf("min-plus Floyd-Warshall (test oracle):  %.4f s  (%.1fx slower than Dijkstra)\n", minPlus,
-                minPlus / dijkstra);
+    std::printf("graph: %d vertices, %d edges; %.0f%% of the pairs above the path cutoff; largest transmittance "
+                "difference from the original %.2g (oracle[0][n-1] %.3f)\n",
+                vertices, edgeCount, 100.0 * double(kept) / double(packed.size()), worst, double(oracle[n - 1]));
+    std::printf("ours: all-pairs solve + transmittances:  %.4f s  (solve alone %.4f s)\n", solveAndExp, solve);
+    std::printf("plain Dijkstra from every vertex:        %.4f s  (%.4f s with the cutoff; %.1fx the solve)\n",
+                dijkstra, dijkstraCutoff, dijkstraCutoff / solve);
+    std::printf("original max-product RGB Floyd-Warshall: %.4f s  (%.1fx slower than ours, %.1fx slower than the "
+                "solve alone)\n",
+                original, original / solveAndExp, original / solve);
+    std::printf("min-plus Floyd-Warshall (test oracle):   %.4f s  (%.1fx slower than the solve)\n", minPlus,
+                minPlus / solve);
     return 0;
 }

@@ -25,6 +25,7 @@ public:
 
     void setThreads(int threads);  // 0 = all hardware threads
     int threads() const { return threads_; }
+    int concurrency() const { return arena_->max_concurrency(); }  // worker threads a call may use
     void setLog(LogFn fn, LogLevel minLevel);
     void setProgress(ProgressFn fn);
     // Largest memory (bytes) a call may plan to keep; 0 = no limit.

@@ -56,10 +56,7 @@ struct GraphIteration {
     std::vector<float> paths;
     double maxDepth = 0;  // density depth beyond which paths are dropped (see pathCutoff)
 
-    size_t pairIndex(size_t i, size_t j) const {  // i < j
-        const size_t n = points.size();
-        return i * n - i * (i + 1) / 2 + (j - i - 1);
-    }
+    size_t pairIndex(size_t i, size_t j) const { return packedPairIndex(points.size(), i, j); }  // i < j
     // Least density depth from `source` to every vertex (0 at the source).
     void depthsFrom(int source, std::vector<float>& out, DijkstraScratch& scratch) const;
     size_t retainedBytes() const;

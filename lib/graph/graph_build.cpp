@@ -149,8 +149,7 @@ struct IterationBuilder {
     GridSampler density;
     SpanWalker spans;
     IndexMap map;
-    DijkstraScratch scratch;
-    std::vector<float> row;
+    AllPairsScratch paths;
 
     IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const CandidateRegion& r)
         : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(densityGrid),
@@ -284,16 +283,12 @@ struct IterationBuilder {
         if (!progress.advance(5)) return;
         size_t done = 0;  // progress units of this iteration's paths
         if (cachePaths(it.points.size())) {
-            const size_t n = it.points.size();
-            it.paths.resize(n * (n - 1) / 2);
-            for (size_t i = 0; i + 1 < n; ++i) {
-                if (i % 16 == 15) {
-                    done += 16;
-                    if (!progress.advance(16)) return;
-                }
-                shortestDepths(it.adjacency, int(i), row, scratch, it.maxDepth);
-                std::copy(row.begin() + long(i) + 1, row.end(), it.paths.begin() + long(it.pairIndex(i, i + 1)));
-            }
+            const bool finished = allPairsDepths(it.adjacency, it.maxDepth, it.paths, paths, [&](size_t sources) {
+                if (sources % 16 != 0) return true;
+                done += 16;
+                return progress.advance(16);
+            });
+            if (!finished) return;
         }
         progress.advance(uint64_t(settings.points) - std::min<uint64_t>(done, uint64_t(settings.points)));
         const auto t3 = clock::now();
@@ -320,9 +315,12 @@ std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr
     graph->iterations.resize(size_t(settings.iterations));
     const CandidateRegion region(*volume.grids().density);
     std::vector<double> seconds(size_t(settings.iterations) * 3, 0.0);
-    // Memory the graph keeps: the cached path depths dominate.
+    // Memory the graph keeps: the cached path depths dominate; while they are solved, each worker
+    // also holds one iteration's triangle in double.
     const double n = settings.points, pathBytes = n * n / 2 * sizeof(float) * settings.iterations;
-    const double keptBytes = (pathBytes <= double(settings.pathCacheMegabytes) * 1024 * 1024 ? pathBytes : 0) +
+    const bool cached = pathBytes <= double(settings.pathCacheMegabytes) * 1024 * 1024;
+    const double workers = std::min(context.concurrency(), settings.iterations);
+    const double keptBytes = (cached ? pathBytes + workers * n * n / 2 * sizeof(double) : 0) +
                              settings.iterations * n * (sizeof(Vec3) + settings.maxEdges * 12.0);
     context.checkMemory(keptBytes, "a graph of " + std::to_string(settings.iterations) + " iterations of " +
                                        std::to_string(settings.points) + " points");

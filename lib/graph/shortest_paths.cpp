@@ -111,6 +111,68 @@ void shortestDepths(const SparseGraph& graph, int source, std::vector<float>& ou
     for (int v = 0; v < n; ++v) out[v] = float(dist[v]);
 }
 
+bool allPairsDepths(const SparseGraph& graph, double maxDepth, std::vector<float>& packed, AllPairsScratch& scratch,
+                    const std::function<bool(size_t)>& sourceDone) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    // A portal whose reaching depth exceeds its known depth by more than rounding is not on a
+    // least path, so its row cannot lower anything (a looser test only costs a redundant row).
+    constexpr double kPortalSlack = 1e-9;
+    const size_t n = size_t(graph.vertexCount());
+    std::vector<double>& rows = scratch.rows;
+    rows.resize(n > 1 ? n * (n - 1) / 2 : 0);
+    std::vector<double>& best = scratch.best;  // best[x], x > s: the least depth from s found so far
+    best.assign(n, inf);
+    std::vector<double>& reach = scratch.dijkstra.distance;  // the depth at which the search reached a vertex
+    reach.assign(n, inf);
+    scratch.dijkstra.slot.assign(n, -1);  // every pop resets its slot, so this holds from source to source
+    std::vector<int32_t>& touched = scratch.touched;
+    touched.clear();
+    const int32_t* nbr = graph.neighbours().data();
+    const float* dep = graph.depths().data();
+    const auto known = [&](size_t v, size_t s) { return rows[packedPairIndex(n, v, s)]; };  // d(v, s), v < s
+    for (size_t s = 0; s + 1 < n; ++s) {
+        const size_t width = n - s - 1;  // targets s+1 … n-1
+        double* row = best.data() + s + 1;
+        std::fill(row, row + width, inf);
+        IndexedHeap heap(scratch.dijkstra.heap, scratch.dijkstra.slot);
+        reach[s] = 0;
+        touched.push_back(int32_t(s));
+        heap.pushOrDecrease(int32_t(s), 0.0);
+        while (!heap.empty()) {
+            const auto [d, u] = heap.pop();
+            if (size_t(u) < s) {
+                // A portal reached on a least path: d(s,u) + d(u,x) bounds every target, and is
+                // exact for every x whose least path passes through u.
+                const double via = known(size_t(u), s);
+                const double* portal = rows.data() + packedPairIndex(n, size_t(u), s + 1);
+                for (size_t x = 0; x < width; ++x) row[x] = std::min(row[x], via + portal[x]);
+                continue;
+            }
+            if (size_t(u) > s) {
+                // A portal got here first, so its row also covers everything beyond u.
+                if (row[size_t(u) - s - 1] <= d) continue;
+                row[size_t(u) - s - 1] = d;
+            }
+            for (int32_t k = graph.begin(u); k < graph.end(u); ++k) {
+                const int32_t w = nbr[k];
+                const double nd = d + double(dep[k]);
+                if (!(nd < reach[w]) || nd > maxDepth) continue;
+                if (size_t(w) < s ? nd > known(size_t(w), s) * (1 + kPortalSlack) : best[w] <= nd) continue;
+                if (reach[w] == inf) touched.push_back(w);
+                reach[w] = nd;
+                heap.pushOrDecrease(w, nd);
+            }
+        }
+        for (const int32_t v : touched) reach[v] = inf;
+        touched.clear();
+        double* out = rows.data() + packedPairIndex(n, s, s + 1);
+        for (size_t x = 0; x < width; ++x) out[x] = row[x] <= maxDepth ? row[x] : inf;
+        if (sourceDone && !sourceDone(s + 1)) return false;
+    }
+    packed.assign(rows.begin(), rows.end());
+    return true;
+}
+
 std::vector<float> floydWarshall(const SparseGraph& graph) {
     const size_t n = size_t(graph.vertexCount());
     std::vector<double> d(n * n, std::numeric_limits<double>::infinity());

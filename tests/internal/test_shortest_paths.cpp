@@ -1,7 +1,10 @@
-// Dijkstra against the O(n^3) Floyd–Warshall oracle, on random graphs and on real graphs the
-// library built (read from the PLY files test_multiple writes). Compiles the pure-C++ graph
+// Dijkstra per source and the all-pairs solve create-graph runs (Dijkstra reusing earlier rows)
+// against the O(n^3) Floyd–Warshall oracle, on random graphs and on real graphs the library
+// built (read from the PLY files test_multiple writes). Compiles the pure-C++ graph
 // sources directly: white-box, below the C API.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -22,23 +25,35 @@ extern "C" {
 
 namespace {
 
+bool sameDepth(float want, float got) {
+    if (want == lg::kUnreachable || got == lg::kUnreachable) return want == got;
+    return std::fabs(got - want) <= 1e-6 * std::max(1.0f, want);
+}
+
 void compareWithOracle(const lg::SparseGraph& g, const char* what) {
     const std::vector<float> oracle = lg::floydWarshall(g);
-    const int n = g.vertexCount();
+    const size_t n = size_t(g.vertexCount());
     lg::DijkstraScratch scratch;
     std::vector<float> row;
-    for (int s = 0; s < n; ++s) {
-        lg::shortestDepths(g, s, row, scratch);
-        for (int t = 0; t < n; ++t) {
-            const float want = oracle[size_t(s) * n + t], got = row[t];
-            if (want == lg::kUnreachable || got == lg::kUnreachable) {
-                if (want != got) fail_msg("%s: %d -> %d reachability differs", what, s, t);
-                continue;
-            }
-            if (std::fabs(got - want) > 1e-6 * std::max(1.0f, want))
-                fail_msg("%s: %d -> %d: Dijkstra %.9g, Floyd-Warshall %.9g", what, s, t, got, want);
-        }
+    for (size_t s = 0; s < n; ++s) {
+        lg::shortestDepths(g, int(s), row, scratch);
+        for (size_t t = 0; t < n; ++t)
+            if (!sameDepth(oracle[s * n + t], row[t]))
+                fail_msg("%s: %zu -> %zu: Dijkstra %.9g, Floyd-Warshall %.9g", what, s, t, row[t], oracle[s * n + t]);
     }
+    lg::AllPairsScratch pairScratch;
+    std::vector<float> packed;
+    size_t reported = 0;
+    assert_true(lg::allPairsDepths(g, std::numeric_limits<double>::infinity(), packed, pairScratch,
+                                   [&](size_t sources) { return sources == ++reported; }));
+    assert_int_equal(reported, n > 1 ? n - 1 : 0);
+    assert_int_equal(packed.size(), n * (n - 1) / 2);
+    for (size_t s = 0; s < n; ++s)
+        for (size_t t = s + 1; t < n; ++t) {
+            const float got = packed[lg::packedPairIndex(n, s, t)];
+            if (!sameDepth(oracle[s * n + t], got))
+                fail_msg("%s: %zu -> %zu: all-pairs %.9g, Floyd-Warshall %.9g", what, s, t, got, oracle[s * n + t]);
+        }
 }
 
 void randomGraphs(void**) {
@@ -48,7 +63,7 @@ void randomGraphs(void**) {
         std::vector<lg::GraphEdge> edges;
         std::uniform_real_distribution<float> depth(0.0f, 3.0f);
         std::uniform_int_distribution<int> vertex(0, n - 1);
-        for (int e = 0; e < n * 3; ++e) {
+        for (int e = 0; e < n * (trial % 3 + 1); ++e) {  // sparse ones fall apart into components
             int a = vertex(rng), b = vertex(rng);
             if (a == b) continue;
             if (a > b) std::swap(a, b);
@@ -65,7 +80,51 @@ void pathsRespectTheirDepthLimit(void**) {
     std::vector<float> row;
     lg::shortestDepths(g, 0, row, scratch, 2.5);
     assert_true(row[0] == 0 && row[1] == 1 && row[2] == 2 && row[3] == lg::kUnreachable);
+    lg::AllPairsScratch pairScratch;
+    std::vector<float> packed;
+    assert_true(lg::allPairsDepths(g, 2.5, packed, pairScratch));
+    const float want[] = {1, 2, lg::kUnreachable, 1, 2, 1};  // 01 02 03 12 13 23
+    for (size_t k = 0; k < 6; ++k) assert_true(packed[k] == want[k]);
     assert_int_equal(lg::connectedComponents(lg::SparseGraph(5, {{0, 1, 1}, {2, 3, 1}})), 3);
+}
+
+// With a depth limit, the all-pairs solve keeps exactly the pairs Dijkstra keeps, at the same
+// depths: rows reused across sources carry the limit correctly.
+void allPairsMatchDijkstraUnderALimit(void**) {
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<float> depth(0.0f, 1.0f);
+    const int n = 300;
+    std::vector<lg::GraphEdge> edges;
+    for (int a = 0; a < n; ++a)
+        for (int step : {1, 2, 7, 31})
+            if (a + step < n) edges.push_back({a, a + step, depth(rng)});
+    const lg::SparseGraph g(n, edges);
+    for (const double limit : {0.5, 2.0, 6.0}) {
+        lg::AllPairsScratch pairScratch;
+        std::vector<float> packed, row;
+        assert_true(lg::allPairsDepths(g, limit, packed, pairScratch));
+        lg::DijkstraScratch scratch;
+        for (int s = 0; s < n; ++s) {
+            lg::shortestDepths(g, s, row, scratch, limit);
+            for (int t = s + 1; t < n; ++t) {
+                const float got = packed[lg::packedPairIndex(size_t(n), size_t(s), size_t(t))];
+                if (!sameDepth(row[size_t(t)], got))
+                    fail_msg("limit %g: %d -> %d: all-pairs %.9g, Dijkstra %.9g", limit, s, t, got, row[size_t(t)]);
+            }
+        }
+    }
+}
+
+void allPairsStopWhenAsked(void**) {
+    const lg::SparseGraph g(50, {{0, 1, 1.0f}, {1, 2, 1.0f}});
+    lg::AllPairsScratch pairScratch;
+    std::vector<float> packed;
+    size_t calls = 0;
+    assert_false(lg::allPairsDepths(g, 10.0, packed, pairScratch, [&](size_t sources) {
+        ++calls;
+        return sources < 5;
+    }));
+    assert_int_equal(calls, 5);
 }
 
 // Reads vertices and edges of a PLY written by lg_graph_write_ply.
@@ -106,6 +165,8 @@ int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(randomGraphs),
         cmocka_unit_test(pathsRespectTheirDepthLimit),
+        cmocka_unit_test(allPairsMatchDijkstraUnderALimit),
+        cmocka_unit_test(allPairsStopWhenAsked),
         cmocka_unit_test(realGraphs),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
