@@ -21,7 +21,8 @@ option(LG_BUILD_TESTS "Build the test suite" ON)
 set(LG_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address' (ASan+UBSan) or 'thread'")
 option(LG_FUZZ "Build the libFuzzer harnesses (clang; ASan + UBSan everywhere)" OFF)
 if(LG_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_ignore.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(LG_SANITIZE STREQUAL "address")
@@ -62,6 +63,7 @@ add_library(lightgraph_objects OBJECT
   lib/core/params.cpp
   lib/core/registry.cpp
   lib/volume/volume.cpp
+  lib/volume/vdb_layout.cpp
   lib/volume/procedural.cpp
   lib/scene/camera.cpp
   lib/scene/lights.cpp

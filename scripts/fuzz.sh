@@ -2,10 +2,13 @@
 # Builds the libFuzzer harnesses with clang (ASan + UBSan) in build-fuzz and runs each for
 # FUZZ_SECONDS (default 60) from its seed corpus in tests/fuzz/corpus/<name>; new inputs go to
 # build-fuzz/corpus/<name>, crashes to build-fuzz/artifacts/. Exits non-zero on a crash.
+# FUZZ_TARGETS picks harnesses (default all): CI leaves out fuzz_vdb, which finds a heap
+# overflow inside OpenVDB 10's reader within a minute (tests/fuzz/regressions/README.md).
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-${FUZZ_SECONDS:-60}}
+targets=${FUZZ_TARGETS:-fuzz_vdb fuzz_params fuzz_scene fuzz_flags}
 for package in clang-14 libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $package"
 done
@@ -14,10 +17,10 @@ if [ -n "${missing:-}" ]; then
 fi
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLG_FUZZ=ON -DLG_BUILD_TESTS=OFF \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 > /dev/null
-cmake --build build-fuzz --target fuzz_vdb fuzz_params fuzz_scene
+cmake --build build-fuzz --target $targets
 mkdir -p build-fuzz/artifacts
 status=0
-for name in fuzz_vdb fuzz_params fuzz_scene; do
+for name in $targets; do
   mkdir -p "build-fuzz/corpus/$name"
   echo "== $name for ${seconds}s"
   ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \

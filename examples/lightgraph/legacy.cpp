@@ -295,6 +295,8 @@ const char* kLegacyFlags[] = {"-vdbIn", "-exrOut", "-camPos", "-camRot", "-camYR
 
 }  // namespace
 
+nlohmann::json legacyScene(const std::vector<std::string>& args) { return toScene(parse(args)); }
+
 bool isLegacyCommandLine(const std::vector<std::string>& args) {
     for (const std::string& a : args)
         for (const char* flag : kLegacyFlags)

@@ -7,10 +7,16 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
 
 // True when `args` (after "render") use the original flags.
 bool isLegacyCommandLine(const std::vector<std::string>& args);
+
+// The scene (docs/scene-format.md) that `args` describe; reads the density grid's voxel size
+// from -vdbIn. Throws Failure naming the flag at fault.
+nlohmann::json legacyScene(const std::vector<std::string>& args);
 
 // Parses and renders; returns the exit code.
 int runLegacy(const std::vector<std::string>& args);

@@ -6,6 +6,7 @@
 #include "lightgraph.h"
 #include "msg/msg_grid.h"
 #include "volume/vdb_access.h"
+#include "volume/vdb_layout.h"
 
 namespace lg {
 
@@ -52,11 +53,14 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     openvdb::initialize();
     if (!std::ifstream(path, std::ios::binary)) fail(Status::Io, "cannot open '" + path + "' for reading");
     openvdb::GridBase::Ptr base;
+    const VdbLayout layout = checkVdbLayout(path);  // before OpenVDB reads anything it could overflow on
     try {
         openvdb::io::File file(path);
         file.open(false);
         if (!file.hasGrid(kGridName))
             fail(Status::NotFound, "'" + path + "' has no grid named 'ms': not a LightGraph multiple-scattering grid");
+        if (!layout.checked(kGridName))
+            fail(Status::Format, "grid 'ms' in '" + path + "' is not a vec3s grid LightGraph can check");
         base = file.readGrid(kGridName);
         file.close();
     } catch (const Error&) {

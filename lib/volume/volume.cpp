@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "volume/vdb_access.h"
+#include "volume/vdb_layout.h"
 
 namespace lg {
 
@@ -177,6 +178,7 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
     openvdb::GridBase::Ptr densityBase, emissionBase;
     std::string available;
     const std::string where = " in '" + path + "'";
+    const VdbLayout layout = checkVdbLayout(path);  // before OpenVDB reads anything it could overflow on
     try {
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);
@@ -197,6 +199,10 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
         // Refuse a wrong value type before reading its tree.
         asFloatGrid(densityMeta, "grid '" + options.densityGrid + "'" + where);
         if (emissionMeta) asFloatGrid(emissionMeta, "grid '" + options.emissionGrid + "'" + where);
+        for (const std::string& name : {options.densityGrid, emissionMeta ? options.emissionGrid : options.densityGrid})
+            if (!layout.checked(name))
+                fail(Status::Format, "grid '" + name + "'" + where + " is an instance or shares its name with a grid "
+                                     "LightGraph cannot check; re-save it as a plain float grid");
         densityBase = file.readGrid(options.densityGrid);
         if (emissionMeta) emissionBase = file.readGrid(options.emissionGrid);
         file.close();
@@ -330,16 +336,24 @@ std::vector<VdbGridInfo> inspectVdb(const std::string& path) {
         if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
     }
     std::vector<VdbGridInfo> infos;
+    const VdbLayout layout = checkVdbLayout(path);
     try {
         openvdb::io::File file(path);
         file.open(false);
         for (auto name = file.beginName(); name != file.endName(); ++name) {
-            openvdb::GridBase::Ptr grid = file.readGrid(name.gridName());
+            // Trees the layout check does not know are described from their metadata alone.
+            const bool readTree = layout.checked(name.gridName());
+            openvdb::GridBase::Ptr grid =
+                readTree ? file.readGrid(name.gridName()) : file.readGridMetadata(name.gridName());
             VdbGridInfo info;
             info.name = grid->getName();
             info.valueType = grid->valueType();
-            info.activeVoxels = grid->activeVoxelCount();
             info.voxelSize = grid->voxelSize().x();
+            if (!readTree) {
+                infos.push_back(std::move(info));
+                continue;
+            }
+            info.activeVoxels = grid->activeVoxelCount();
             if (info.activeVoxels > 0) {
                 const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
                 const openvdb::Vec3d lo = grid->indexToWorld(box.min()), hi = grid->indexToWorld(box.max());

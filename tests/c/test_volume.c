@@ -318,34 +318,37 @@ static void dense_export_round_trips(void** state) {
 /* Regression (fuzz_vdb): a VDB whose vec3 grid "ms" claims a 39-petabyte compressed block.
  * OpenVDB allocates what the file claims; the library must turn that into a clear error, and
  * lg_volume_open must not even read a grid it does not need. */
-static void a_vdb_claiming_petabytes_is_refused(void** state) {
+/* Fuzzer findings (tests/fuzz/regressions): corrupt chunk sizes that OpenVDB 10 would act on —
+ * allocating 39 PB, or reading 5 796 bytes into a node buffer that holds none (a heap overflow
+ * inside OpenVDB). The layout check refuses both before OpenVDB reads a tree; `make test-asan`
+ * runs this too. */
+static void expect_every_reader_refuses(const char* file, const char* why) {
     char path[1024];
     lg_volume* volume = NULL;
     lg_vdb_info* info = NULL;
     lg_msg* msg = NULL;
     lg_scene* scene = NULL;
     const char* source = getenv("LG_REGRESSIONS");
+    const double origin[3] = {0, 0, 0};
+    const float one = 1.0f;
+    snprintf(path, sizeof path, "%s/%s", source ? source : ".", file);
+    LG_EXPECT_ERROR(lg_volume_open(ctx, path, NULL, &volume), LG_ERROR_FORMAT, why);
+    LG_EXPECT_ERROR(lg_vdb_inspect(ctx, path, &info), LG_ERROR_FORMAT, why);
+    LG_CHECK(lg_volume_create_dense(ctx, &one, NULL, 1, 1, 1, 1.0, origin, &volume));
+    LG_CHECK(lg_scene_create(ctx, volume, NULL, 0, NULL, &scene));
+    LG_EXPECT_ERROR(lg_msg_read(ctx, scene, path, &msg), LG_ERROR_FORMAT, why);
+    lg_scene_release(scene);
+    lg_volume_release(volume);
+}
+
+static void a_vdb_claiming_petabytes_is_refused(void** state) {
     (void)state;
-    snprintf(path, sizeof path, "%s/vdb_blosc_claims_39PB.vdb", source ? source : ".");
-    LG_EXPECT_ERROR(lg_volume_open(ctx, path, NULL, &volume), LG_ERROR_NOT_FOUND, "grids: ms");
-#if defined(__SANITIZE_ADDRESS__)
-    /* AddressSanitizer aborts on the claimed allocation instead of throwing std::bad_alloc as
-     * the production allocator does, so the reads of that grid run only without it. */
-    (void)info;
-    (void)msg;
-    (void)scene;
-#else
-    LG_EXPECT_ERROR(lg_vdb_inspect(ctx, path, &info), LG_ERROR_FORMAT, "bad_alloc");
-    {
-        const double origin[3] = {0, 0, 0};
-        const float one = 1.0f;
-        LG_CHECK(lg_volume_create_dense(ctx, &one, NULL, 1, 1, 1, 1.0, origin, &volume));
-        LG_CHECK(lg_scene_create(ctx, volume, NULL, 0, NULL, &scene));
-        LG_EXPECT_ERROR(lg_msg_read(ctx, scene, path, &msg), LG_ERROR_FORMAT, "not a readable OpenVDB file");
-        lg_scene_release(scene);
-        lg_volume_release(volume);
-    }
-#endif
+    expect_every_reader_refuses("vdb_blosc_claims_39PB.vdb", "lies outside the file");
+}
+
+static void a_vdb_whose_chunk_would_overflow_openvdb_is_refused(void** state) {
+    (void)state;
+    expect_every_reader_refuses("openvdb10_blosc_raw_chunk_overflow.vdb", "a raw chunk claims 65520 bytes");
 }
 
 int main(void) {
@@ -361,6 +364,7 @@ int main(void) {
         cmocka_unit_test(procedural_cloud_is_deterministic),
         cmocka_unit_test(dense_export_round_trips),
         cmocka_unit_test(a_vdb_claiming_petabytes_is_refused),
+        cmocka_unit_test(a_vdb_whose_chunk_would_overflow_openvdb_is_refused),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }

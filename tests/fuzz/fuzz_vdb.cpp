@@ -24,6 +24,7 @@ struct Fixture {
         lg_volume_release(volume);
         path = "/tmp/lg_fuzz_vdb_" + std::to_string(getpid()) + ".vdb";
     }
+    ~Fixture() { unlink(path.c_str()); }
 };
 
 }  // namespace

@@ -1,4 +1,4 @@
-# White-box tests of pure-C++ parts of the core, compiled from their sources (no OpenVDB).
+# White-box tests of parts of the core, compiled from their sources.
 add_executable(test_shortest_paths test_shortest_paths.cpp ${PROJECT_SOURCE_DIR}/lib/graph/shortest_paths.cpp)
 target_include_directories(test_shortest_paths PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(test_shortest_paths PRIVATE PkgConfig::CMOCKA)
@@ -6,3 +6,11 @@ target_compile_options(test_shortest_paths PRIVATE ${LG_WARNINGS})
 add_test(NAME test_shortest_paths COMMAND test_shortest_paths)
 set_tests_properties(test_shortest_paths PROPERTIES LABELS "c" TIMEOUT 300 FIXTURES_REQUIRED cloud_graph
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
+
+# The layout check of OpenVDB files against files OpenVDB writes (links OpenVDB).
+add_executable(test_vdb_layout test_vdb_layout.cpp ${PROJECT_SOURCE_DIR}/lib/volume/vdb_layout.cpp)
+target_include_directories(test_vdb_layout PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_vdb_layout PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
+target_compile_options(test_vdb_layout PRIVATE ${LG_WARNINGS})
+add_test(NAME test_vdb_layout COMMAND test_vdb_layout)
+set_tests_properties(test_vdb_layout PROPERTIES LABELS "c" TIMEOUT 300 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")

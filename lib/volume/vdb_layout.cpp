@@ -1,0 +1,274 @@
+#include "volume/vdb_layout.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <vector>
+
+#include <boost/uuid/uuid.hpp>
+#include <boost/uuid/uuid_io.hpp>
+#include <openvdb/io/Compression.h>
+#include <openvdb/io/GridDescriptor.h>
+#include <openvdb/io/io.h>
+#include <openvdb/math/Transform.h>
+#include <openvdb/openvdb.h>
+
+#include "core/error.h"
+
+namespace lg {
+namespace {
+
+constexpr int64_t kVdbMagic = 0x56444220;
+// Files from before per-node mask compression (2013) are refused rather than checked.
+constexpr uint32_t kOldestVersion = openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION;
+
+struct ValueLayout {
+    uint32_t bytes;      // sizeof(ValueType)
+    uint32_t halfBytes;  // its size when saved as half floats (0: integer values, never halved)
+};
+
+bool knownTree(const std::string& type, ValueLayout& layout) {
+    static const std::map<std::string, ValueLayout> trees = {
+        {"Tree_float_5_4_3", {4, 2}},  {"Tree_double_5_4_3", {8, 2}}, {"Tree_int32_5_4_3", {4, 0}},
+        {"Tree_int64_5_4_3", {8, 0}},  {"Tree_vec3s_5_4_3", {12, 6}}, {"Tree_vec3d_5_4_3", {24, 6}},
+        {"Tree_vec3i_5_4_3", {12, 0}},
+    };
+    const auto it = trees.find(type);
+    if (it == trees.end()) return false;
+    layout = it->second;
+    return true;
+}
+
+// Reads one grid's topology and buffers the way RootNode / InternalNode / LeafNode and
+// io::readCompressedValues of OpenVDB 10 do, skipping the values.
+class GridWalker {
+public:
+    // `label` names the grid in messages; reading starts at the stream's position.
+    GridWalker(std::istream& in, uint64_t end, const std::string& label, ValueLayout layout, bool half,
+               uint32_t compression)
+        : in_(in), at_(uint64_t(std::max<std::streamoff>(in.tellg(), 0))), end_(end), label_(label), layout_(layout),
+          half_(half && layout.halfBytes > 0), compression_(compression) {}
+
+    void walk() {
+        nodes();
+        // A grid written by OpenVDB ends where its last node does: anything else means this
+        // walk and OpenVDB's reader would not see the same nodes.
+        if (at_ != end_)
+            fault("its nodes end at byte " + std::to_string(at_) + " but the grid at byte " + std::to_string(end_));
+    }
+
+private:
+    void nodes() {
+        skip(4, "the tree's buffer count");  // TreeBase::readTopology
+        skip(layout_.bytes, "the background value");
+        const uint32_t tiles = read<uint32_t>("the root tile count");
+        const uint32_t children = read<uint32_t>("the root child count");
+        if (tiles == 0 && children == 0) return;  // an empty tree has no buffers
+        skip(uint64_t(tiles) * (12 + layout_.bytes + 1), "the root tiles");
+        // The root keeps its children in a map by origin (a later duplicate replaces an earlier
+        // one) and reads their buffers in that order.
+        std::map<std::array<int32_t, 3>, std::vector<uint16_t>> roots;
+        for (uint32_t c = 0; c < children; ++c) {
+            std::array<int32_t, 3> origin{};
+            readBytes(origin.data(), sizeof origin, "a root child's origin");
+            std::vector<uint16_t>& leaves = roots[origin];
+            leaves.clear();
+            internal(5, [&] { internal(4, [&] { leaves.push_back(mask(9, "a leaf's value mask")); }); });
+        }
+        for (const auto& [origin, leaves] : roots)
+            for (const uint16_t active : leaves) {
+                if (mask(9, "a leaf buffer's value mask") != active)
+                    fault("a leaf's buffer and its topology disagree on its active voxels");
+                values(512, active);
+            }
+    }
+
+    // An internal node of 2^(3·log2Dim) entries: child mask, value mask, its values, its children.
+    template <typename Child>
+    void internal(int log2Dim, Child child) {
+        const uint32_t size = 1u << (3 * log2Dim);
+        std::vector<uint64_t> childMask(size / 64);
+        readBytes(childMask.data(), size / 8, "an internal node's child mask");
+        const uint32_t active = mask(3 * log2Dim, "an internal node's value mask");
+        values(size, active);
+        for (const uint64_t word : childMask)
+            for (int b = __builtin_popcountll(word); b > 0; --b) child();
+    }
+
+    // Reads a node mask of 2^log2Size bits and returns how many are on.
+    uint32_t mask(int log2Size, const char* what) {
+        const size_t words = (size_t(1) << log2Size) / 64;
+        uint64_t buffer[512];  // up to 2^15 bits
+        readBytes(buffer, words * 8, what);
+        uint32_t on = 0;
+        for (size_t w = 0; w < words; ++w) on += uint32_t(__builtin_popcountll(buffer[w]));
+        return on;
+    }
+
+    // io::readCompressedValues for a node of `count` values, `active` of them on in its mask.
+    void values(uint32_t count, uint32_t active) {
+        using namespace openvdb::io;
+        const int8_t metadata = read<int8_t>("a node's value metadata");
+        if (metadata == NO_MASK_AND_ONE_INACTIVE_VAL || metadata == MASK_AND_ONE_INACTIVE_VAL ||
+            metadata == MASK_AND_TWO_INACTIVE_VALS)
+            skip(uint64_t(layout_.bytes) * (metadata == MASK_AND_TWO_INACTIVE_VALS ? 2 : 1), "inactive values");
+        if (metadata == MASK_AND_NO_INACTIVE_VALS || metadata == MASK_AND_ONE_INACTIVE_VAL ||
+            metadata == MASK_AND_TWO_INACTIVE_VALS)
+            skip(count / 8, "a selection mask");
+        uint64_t stored = count;
+        if ((compression_ & COMPRESS_ACTIVE_MASK) && metadata != NO_MASK_AND_ALL_VALS) stored = active;
+        if (half_) {
+            if (stored == 0) return;  // HalfReader reads nothing at all then
+            chunk(stored * layout_.halfBytes);
+        } else {
+            chunk(stored * layout_.bytes);
+        }
+    }
+
+    // io::readData: one chunk that must hold exactly `expected` bytes.
+    void chunk(uint64_t expected) {
+        using namespace openvdb::io;
+        if (!(compression_ & (COMPRESS_BLOSC | COMPRESS_ZIP))) {
+            skip(expected, "raw values");
+            return;
+        }
+        const int64_t claimed = read<int64_t>("a chunk size");
+        if (claimed <= 0) {  // stored uncompressed
+            if (claimed == INT64_MIN || uint64_t(-claimed) != expected)
+                fault("a raw chunk claims " + std::to_string(claimed == INT64_MIN ? 0 : -claimed) +
+                      " bytes where its node holds " + std::to_string(expected));
+            skip(expected, "a raw chunk");
+            return;
+        }
+        if (compression_ & COMPRESS_BLOSC) {
+            // Blosc's own header: version, flags, type size, then uncompressed, block and
+            // compressed sizes. Decompression trusts it, so it must match the chunk.
+            unsigned char header[16];
+            if (claimed < 16) fault("a Blosc chunk of " + std::to_string(claimed) + " bytes has no header");
+            readBytes(header, sizeof header, "a Blosc header");
+            uint32_t uncompressed, compressed;
+            std::memcpy(&uncompressed, header + 4, 4);
+            std::memcpy(&compressed, header + 12, 4);
+            if (uncompressed != expected || compressed != uint64_t(claimed))
+                fault("a Blosc chunk claims " + std::to_string(uncompressed) + " bytes in " +
+                      std::to_string(compressed) + " where its node holds " + std::to_string(expected) + " in " +
+                      std::to_string(claimed));
+            skip(uint64_t(claimed) - sizeof header, "a Blosc chunk");
+        } else {
+            skip(uint64_t(claimed), "a zip chunk");  // zlib bounds its output by the node's size
+        }
+    }
+
+    template <typename T>
+    T read(const char* what) {
+        T value;
+        readBytes(&value, sizeof value, what);
+        return value;
+    }
+    void readBytes(void* out, uint64_t n, const char* what) {
+        need(n, what);
+        in_.read(static_cast<char*>(out), std::streamsize(n));
+        if (!in_) fault(std::string("cannot read ") + what);
+    }
+    void skip(uint64_t n, const char* what) {
+        need(n, what);
+        in_.seekg(std::streamoff(n), std::ios_base::cur);
+        if (!in_) fault(std::string("cannot read ") + what);
+    }
+    // Every read and skip passes here first, so the position is tracked, not asked of the stream.
+    void need(uint64_t n, const char* what) {
+        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the grid");
+        at_ += n;
+    }
+    [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
+
+    std::istream& in_;
+    uint64_t at_;
+    const uint64_t end_;
+    const std::string label_;
+    const ValueLayout layout_;
+    const bool half_;
+    const uint32_t compression_;
+};
+
+}  // namespace
+
+VdbLayout checkVdbLayout(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(Status::Io, "cannot open '" + path + "' for reading");
+    in.seekg(0, std::ios_base::end);
+    const uint64_t fileSize = uint64_t(in.tellg());
+    in.seekg(0);
+    const std::string where = "'" + path + "': ";
+    VdbLayout layoutOut;
+    try {
+        // The header as io::Archive::readHeader reads it (from version 222 on).
+        int64_t magic = 0;
+        uint32_t version = 0, libraryMajor = 0, libraryMinor = 0;
+        char hasOffsets = 0;
+        in.read(reinterpret_cast<char*>(&magic), 8);
+        if (!in || magic != kVdbMagic) fail(Status::Format, where + "not an OpenVDB file");
+        in.read(reinterpret_cast<char*>(&version), 4);
+        in.read(reinterpret_cast<char*>(&libraryMajor), 4);
+        in.read(reinterpret_cast<char*>(&libraryMinor), 4);
+        in.read(&hasOffsets, 1);
+        if (!in) fail(Status::Format, where + "truncated header");
+        if (version < kOldestVersion)
+            fail(Status::Format, where + "OpenVDB file format " + std::to_string(version) + " predates " +
+                                     std::to_string(kOldestVersion) + " (2013); re-save it with a current OpenVDB");
+        if (!hasOffsets) fail(Status::Format, where + "written as a stream without grid offsets; save it as a file");
+        boost::uuids::uuid uuid;
+        in >> uuid;
+        openvdb::io::setVersion(in, openvdb::VersionId(libraryMajor, libraryMinor), version);
+        openvdb::MetaMap fileMeta;
+        fileMeta.readMeta(in);
+        int32_t gridCount = -1;
+        in.read(reinterpret_cast<char*>(&gridCount), 4);
+        if (!in || gridCount < 0) fail(Status::Format, where + "bad grid count");
+        // Descriptors sit before their grids; each one says where the next begins.
+        std::vector<openvdb::io::GridDescriptor> descriptors;
+        for (int32_t g = 0; g < gridCount; ++g) {
+            openvdb::io::GridDescriptor gd;
+            gd.read(in);
+            const int64_t gridPos = gd.getGridPos(), endPos = gd.getEndPos();
+            if (!in || gridPos < 0 || endPos < gridPos || uint64_t(endPos) > fileSize)
+                fail(Status::Format, where + "grid " + std::to_string(g) + " lies outside the file");
+            descriptors.push_back(gd);
+            in.seekg(endPos);
+        }
+        for (const openvdb::io::GridDescriptor& gd : descriptors) {
+            ValueLayout layout;
+            const std::string name = openvdb::io::GridDescriptor::nameAsString(gd.uniqueName());
+            if (gd.isInstance() || !knownTree(gd.gridType(), layout)) {
+                layoutOut.unchecked.insert(gd.gridName());
+                layoutOut.unchecked.insert(name);
+                continue;
+            }
+            in.clear();
+            in.seekg(gd.getGridPos());
+            // Compression, metadata and transform as io::Archive reads them, by OpenVDB itself.
+            uint32_t compression = 0;
+            in.read(reinterpret_cast<char*>(&compression), 4);
+            openvdb::MetaMap meta;
+            meta.readMeta(in);
+            openvdb::math::Transform transform;
+            transform.read(in);
+            if (!in) fail(Status::Format, where + "grid '" + name + "': truncated metadata");
+            // Half floats: the descriptor's flag, and the grid's metadata once read, must agree.
+            const auto halfMeta = meta.getMetadata<openvdb::BoolMetadata>(openvdb::GridBase::META_SAVE_HALF_FLOAT);
+            if (halfMeta ? halfMeta->value() != gd.saveFloatAsHalf() : gd.saveFloatAsHalf())
+                fail(Status::Format, where + "grid '" + name + "': its half-float flags disagree");
+            GridWalker(in, uint64_t(gd.getEndPos()), where + "grid '" + name + "'", layout, gd.saveFloatAsHalf(), compression).walk();
+        }
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {  // OpenVDB's own parsing of metadata and descriptors
+        fail(Status::Format, where + "not a readable OpenVDB file: " + e.what());
+    }
+    return layoutOut;
+}
+
+}  // namespace lg

@@ -1,0 +1,26 @@
+// A check of an OpenVDB file's layout before OpenVDB reads it. OpenVDB 10 trusts the chunk sizes
+// a file claims: io::bloscFromStream reads a claimed uncompressed chunk into a node's buffer
+// before comparing the sizes (a heap overflow on a corrupt file; tests/fuzz/regressions), and a
+// compressed chunk's claimed size is allocated as is. So this walks each grid's nodes the way
+// OpenVDB will read them and checks every claimed size against what the node holds and what
+// the grid has left, reading no voxel data.
+#pragma once
+
+#include <set>
+#include <string>
+
+namespace lg {
+
+struct VdbLayout {
+    // Names (as written and as unique names) of grids whose trees were not checked: other value
+    // types, point grids, instances. Their trees must not be read.
+    std::set<std::string> unchecked;
+    bool checked(const std::string& grid) const { return unchecked.count(grid) == 0; }
+};
+
+// Checks every grid of the file whose tree it knows (scalar and vec3 values of the standard
+// 5-4-3 tree). Throws Status::Format naming the grid and the fault, Status::Io if the file
+// cannot be read.
+VdbLayout checkVdbLayout(const std::string& path);
+
+}  // namespace lg
