@@ -198,7 +198,10 @@ typedef struct lg_volume lg_volume;
  *   emission_grid (string, default "temperature")  float grid driving emission through the
  *                 temperature ramp ("" for none). If the default name is absent the volume has
  *                 no emission; a name given explicitly must exist.
- * params may be NULL. The density grid must be a float grid with uniform voxels.
+ * params may be NULL. The density grid must be a float grid with uniform voxels. Before any
+ * tree is read, every size the file claims is checked against the nodes that hold it (OpenVDB
+ * itself trusts them); files older than OpenVDB's format 222 (2013), or written as a stream
+ * without grid offsets, are refused.
  * @return LG_OK; LG_ERROR_IO (cannot open), LG_ERROR_FORMAT (not a VDB file or corrupt),
  *   LG_ERROR_NOT_FOUND (grid missing), LG_ERROR_UNSUPPORTED (not float, non-uniform voxels),
  *   LG_ERROR_INVALID_ARGUMENT (NULL pointer, bad parameter). Since 0.1. */
@@ -269,7 +272,10 @@ LG_API lg_status lg_vdb_info_release(lg_vdb_info* info);
 LG_API lg_status lg_vdb_info_grid_count(const lg_vdb_info* info, size_t* out);
 /* Grid `index`: name and value type ("float", "vec3s", ...) are valid while info lives; any
  * output may be NULL. voxel_size is the x voxel size; bounds are world-space active bounds
- * (all zero for an empty grid); value range is computed for float grids only (else 0, 0). */
+ * (all zero for an empty grid); value range is computed for float grids only (else 0, 0).
+ * Every file's layout is checked before any tree is read; the trees of grids the check does
+ * not cover (other than scalar and vec3 grids: bool, mask, points; instances) are not read,
+ * and their active voxels and bounds are reported as 0. */
 LG_API lg_status lg_vdb_info_grid(const lg_vdb_info* info, size_t index, const char** name,
                                   const char** value_type, uint64_t* active_voxels,
                                   double* voxel_size, double bounds_min[3], double bounds_max[3],

@@ -17,6 +17,7 @@ case "$installed" in
      exit 1 ;;
 esac
 [ -f "$prefix/lib/libtbb.so.12" ] && exit 0
+command -v curl > /dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq curl; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 curl -fsSL --retry 3 "http://deb.debian.org/debian/pool/main/o/onetbb/onetbb_${version}.orig.tar.xz" -o "$work/src.tar.xz"

@@ -2,8 +2,7 @@
 # Builds the libFuzzer harnesses with clang (ASan + UBSan) in build-fuzz and runs each for
 # FUZZ_SECONDS (default 60) from its seed corpus in tests/fuzz/corpus/<name>; new inputs go to
 # build-fuzz/corpus/<name>, crashes to build-fuzz/artifacts/. Exits non-zero on a crash.
-# FUZZ_TARGETS picks harnesses (default all): CI leaves out fuzz_vdb, which finds a heap
-# overflow inside OpenVDB 10's reader within a minute (tests/fuzz/regressions/README.md).
+# FUZZ_TARGETS picks harnesses (default all four).
 # Usage: scripts/fuzz.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."

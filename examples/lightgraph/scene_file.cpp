@@ -152,7 +152,26 @@ void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
         std::string pointer;
         std::istringstream parts(key);
         std::string part;
-        while (std::getline(parts, part, '.')) pointer += "/" + part;
+        std::string parent;         // the key up to the current part, for messages
+        const json* node = &scene;  // where the path stands so far in the scene, while it exists
+        while (std::getline(parts, part, '.')) {
+            pointer += "/" + part;
+            // An array index may address an element or append one, never pad the array up to it
+            // (lights.99999999=... would allocate that many nulls).
+            if (node && node->is_array()) {
+                const bool digits = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+                if (digits && (part.size() > 9 || std::stoul(part) > node->size()))
+                    throw Failure{"--set '" + o + "': index " + part + " is past the end of '" + parent +
+                                      "' (size " + std::to_string(node->size()) + ")",
+                                  LG_ERROR_INVALID_ARGUMENT};
+                node = digits && std::stoul(part) < node->size() ? &(*node)[std::stoul(part)] : nullptr;
+            } else if (node && node->is_object() && node->contains(part)) {
+                node = &(*node)[part];
+            } else {
+                node = nullptr;
+            }
+            parent += (parent.empty() ? "" : ".") + part;
+        }
         try {
             scene[json::json_pointer(pointer)] = value;
         } catch (const json::exception& e) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <boost/uuid/uuid.hpp>
 #include <boost/uuid/uuid_io.hpp>
 #include <openvdb/io/Compression.h>
+#include <openvdb/io/DelayedLoadMetadata.h>
 #include <openvdb/io/GridDescriptor.h>
 #include <openvdb/io/io.h>
 #include <openvdb/math/Transform.h>
@@ -49,8 +51,8 @@ public:
     // `label` names the grid in messages; reading starts at the stream's position.
     GridWalker(std::istream& in, uint64_t end, const std::string& label, ValueLayout layout, bool half,
                uint32_t compression)
-        : in_(in), at_(uint64_t(std::max<std::streamoff>(in.tellg(), 0))), end_(end), label_(label), layout_(layout),
-          half_(half && layout.halfBytes > 0), compression_(compression) {}
+        : in_(in), at_(uint64_t(std::max<std::streamoff>(in.tellg(), 0))), streamAt_(at_), end_(end), label_(label),
+          layout_(layout), half_(half && layout.halfBytes > 0), compression_(compression) {}
 
     void walk() {
         nodes();
@@ -168,7 +170,152 @@ private:
         readBytes(&value, sizeof value, what);
         return value;
     }
+    // Reads go through a buffer of their own, so that skipping the many small chunks stays in
+    // memory instead of costing the stream a seek each (a third of OpenVDB's read time before).
     void readBytes(void* out, uint64_t n, const char* what) {
+        need(n, what);
+        char* to = static_cast<char*>(out);
+        while (n > 0) {
+            if (next_ == buffer_.size()) refill(what);
+            const size_t take = size_t(std::min<uint64_t>(n, buffer_.size() - next_));
+            std::memcpy(to, buffer_.data() + next_, take);
+            to += take;
+            next_ += take;
+            n -= take;
+        }
+    }
+    void skip(uint64_t n, const char* what) {
+        need(n, what);
+        const uint64_t buffered = buffer_.size() - next_;
+        if (n <= buffered) {
+            next_ += size_t(n);
+            return;
+        }
+        in_.seekg(std::streamoff(n - buffered), std::ios_base::cur);
+        if (!in_) fault(std::string("cannot read ") + what);
+        streamAt_ += n - buffered;
+        buffer_.clear();
+        next_ = 0;
+    }
+    void refill(const char* what) {
+        buffer_.resize(size_t(std::min<uint64_t>(kBufferBytes, end_ - streamAt_)));
+        in_.read(buffer_.data(), std::streamsize(buffer_.size()));
+        if (!in_ || buffer_.empty()) fault(std::string("cannot read ") + what);
+        streamAt_ += buffer_.size();
+        next_ = 0;
+    }
+    // Every read and skip passes here first, so the position is tracked, not asked of the stream.
+    void need(uint64_t n, const char* what) {
+        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the grid");
+        at_ += n;
+    }
+    [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
+
+    static constexpr size_t kBufferBytes = size_t(1) << 20;
+    std::istream& in_;
+    uint64_t at_;        // file position of the next byte the walk consumes
+    uint64_t streamAt_;  // file position of the stream: the end of the buffered bytes
+    std::vector<char> buffer_;
+    size_t next_ = 0;
+    const uint64_t end_;
+    const std::string label_;
+    const ValueLayout layout_;
+    const bool half_;
+    const uint32_t compression_;
+};
+
+// Reads ahead through the length-prefixed parts OpenVDB parses itself (grid descriptors,
+// metadata, a transform's map name) and checks every length it would allocate against the bytes
+// the file has: its readString and metadata readers allocate, and fill, whatever a file claims.
+// Leaves the stream where it found it, for OpenVDB to parse the same bytes.
+class LengthCheck {
+public:
+    LengthCheck(std::istream& in, uint64_t fileSize, std::string label)
+        : in_(in), start_(in.tellg()), at_(uint64_t(std::max<std::streamoff>(start_, 0))), end_(fileSize),
+          label_(std::move(label)) {}
+    ~LengthCheck() {
+        in_.clear();
+        in_.seekg(start_);
+    }
+
+    // GridDescriptor::read: unique name, type name, instance parent, three stream positions.
+    void descriptor() {
+        string("a grid name");
+        string("a grid type");
+        string("an instance parent name");
+        skip(24, "grid positions");
+    }
+
+    // MetaMap::readMeta: a count, then name, type name, byte count and value per entry.
+    void metaMap() {
+        const uint32_t count = u32("a metadata count");
+        for (uint32_t i = 0; i < count; ++i) {
+            string("a metadata name");
+            const std::string type = string("a metadata type");
+            const uint32_t bytes = u32("a metadata size");
+            if (type == openvdb::io::DelayedLoadMetadata::staticTypeName()) {
+                delayedLoad(bytes);
+            } else if (openvdb::Metadata::isRegisteredType(type) && type != openvdb::StringMetadata::staticTypeName()) {
+                // A fixed-size value is read at its own size, whatever the file says.
+                const openvdb::Index32 own = openvdb::Metadata::createMetadata(type)->size();
+                if (bytes != own)
+                    fault("a " + type + " metadata value claims " + std::to_string(bytes) + " bytes, not " +
+                          std::to_string(own));
+                skip(bytes, "a metadata value");
+            } else {
+                skip(bytes, "a metadata value");  // strings and unknown types are read at the claimed size
+            }
+        }
+    }
+
+    // math::Transform::read begins with its map's type name.
+    void transformName() { string("a transform type"); }
+
+private:
+    // io::DelayedLoadMetadata (per-leaf masks and compressed sizes, often Blosc-compressed): the
+    // counts it allocates must fit the file, and each Blosc header must promise what it holds.
+    void delayedLoad(uint32_t bytes) {
+        if (bytes == 0) return;
+        const uint64_t startAt = at_;
+        const uint32_t count = u32("a delayed-load count");
+        if (count > end_ / 64) fault("delayed-load metadata claims " + std::to_string(count) + " leaves");
+        for (const uint32_t valueBytes : {1u, 8u}) {  // the masks, then the compressed sizes
+            const uint32_t stored = u32("a delayed-load buffer size");
+            if (valueBytes == 8 && stored == UINT32_MAX) break;  // no compressed sizes
+            if (stored == 0) {
+                skip(uint64_t(count) * valueBytes, "a delayed-load buffer");
+                continue;
+            }
+            unsigned char header[16];
+            if (stored < sizeof header) fault("a delayed-load Blosc buffer has no header");
+            read(header, sizeof header, "a delayed-load Blosc header");
+            uint32_t uncompressed, compressed;
+            std::memcpy(&uncompressed, header + 4, 4);
+            std::memcpy(&compressed, header + 12, 4);
+            // OpenVDB pads buffers under 128 bytes up to 128 before compressing them.
+            const uint64_t values = uint64_t(count) * valueBytes;
+            if (uncompressed < values || uncompressed > std::max<uint64_t>(values, 128) || compressed != stored)
+                fault("a delayed-load Blosc buffer does not match its count");
+            skip(stored - sizeof header, "a delayed-load buffer");
+        }
+        if (at_ - startAt > bytes) fault("delayed-load metadata runs past its size");
+        skip(bytes - (at_ - startAt), "delayed-load metadata");
+    }
+
+    std::string string(const char* what) {
+        const uint32_t n = u32(what);
+        need(n, what);
+        std::string text(n, '\0');
+        in_.read(text.data(), std::streamsize(n));
+        if (!in_) fault(std::string("cannot read ") + what);
+        return text;
+    }
+    uint32_t u32(const char* what) {
+        uint32_t value = 0;
+        read(&value, sizeof value, what);
+        return value;
+    }
+    void read(void* out, uint64_t n, const char* what) {
         need(n, what);
         in_.read(static_cast<char*>(out), std::streamsize(n));
         if (!in_) fault(std::string("cannot read ") + what);
@@ -178,20 +325,17 @@ private:
         in_.seekg(std::streamoff(n), std::ios_base::cur);
         if (!in_) fault(std::string("cannot read ") + what);
     }
-    // Every read and skip passes here first, so the position is tracked, not asked of the stream.
     void need(uint64_t n, const char* what) {
-        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the grid");
+        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the file");
         at_ += n;
     }
     [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
 
     std::istream& in_;
+    const std::streamoff start_;
     uint64_t at_;
     const uint64_t end_;
     const std::string label_;
-    const ValueLayout layout_;
-    const bool half_;
-    const uint32_t compression_;
 };
 
 }  // namespace
@@ -223,6 +367,7 @@ VdbLayout checkVdbLayout(const std::string& path) {
         boost::uuids::uuid uuid;
         in >> uuid;
         openvdb::io::setVersion(in, openvdb::VersionId(libraryMajor, libraryMinor), version);
+        LengthCheck(in, fileSize, where + "file metadata").metaMap();
         openvdb::MetaMap fileMeta;
         fileMeta.readMeta(in);
         int32_t gridCount = -1;
@@ -231,6 +376,7 @@ VdbLayout checkVdbLayout(const std::string& path) {
         // Descriptors sit before their grids; each one says where the next begins.
         std::vector<openvdb::io::GridDescriptor> descriptors;
         for (int32_t g = 0; g < gridCount; ++g) {
+            LengthCheck(in, fileSize, where + "grid " + std::to_string(g)).descriptor();
             openvdb::io::GridDescriptor gd;
             gd.read(in);
             const int64_t gridPos = gd.getGridPos(), endPos = gd.getEndPos();
@@ -240,28 +386,32 @@ VdbLayout checkVdbLayout(const std::string& path) {
             in.seekg(endPos);
         }
         for (const openvdb::io::GridDescriptor& gd : descriptors) {
-            ValueLayout layout;
             const std::string name = openvdb::io::GridDescriptor::nameAsString(gd.uniqueName());
+            const std::string label = where + "grid '" + name + "'";
+            in.clear();
+            in.seekg(gd.getGridPos());
+            // Compression, metadata and transform as io::Archive reads them, by OpenVDB itself
+            // once their lengths are known to fit; OpenVDB reads these of every grid on open.
+            uint32_t compression = 0;
+            in.read(reinterpret_cast<char*>(&compression), 4);
+            LengthCheck(in, fileSize, label).metaMap();
+            openvdb::MetaMap meta;
+            meta.readMeta(in);
+            LengthCheck(in, fileSize, label).transformName();
+            openvdb::math::Transform transform;
+            transform.read(in);
+            if (!in) fail(Status::Format, label + ": truncated metadata");
+            ValueLayout layout;
             if (gd.isInstance() || !knownTree(gd.gridType(), layout)) {
                 layoutOut.unchecked.insert(gd.gridName());
                 layoutOut.unchecked.insert(name);
                 continue;
             }
-            in.clear();
-            in.seekg(gd.getGridPos());
-            // Compression, metadata and transform as io::Archive reads them, by OpenVDB itself.
-            uint32_t compression = 0;
-            in.read(reinterpret_cast<char*>(&compression), 4);
-            openvdb::MetaMap meta;
-            meta.readMeta(in);
-            openvdb::math::Transform transform;
-            transform.read(in);
-            if (!in) fail(Status::Format, where + "grid '" + name + "': truncated metadata");
             // Half floats: the descriptor's flag, and the grid's metadata once read, must agree.
             const auto halfMeta = meta.getMetadata<openvdb::BoolMetadata>(openvdb::GridBase::META_SAVE_HALF_FLOAT);
             if (halfMeta ? halfMeta->value() != gd.saveFloatAsHalf() : gd.saveFloatAsHalf())
-                fail(Status::Format, where + "grid '" + name + "': its half-float flags disagree");
-            GridWalker(in, uint64_t(gd.getEndPos()), where + "grid '" + name + "'", layout, gd.saveFloatAsHalf(), compression).walk();
+                fail(Status::Format, label + ": its half-float flags disagree");
+            GridWalker(in, uint64_t(gd.getEndPos()), label, layout, gd.saveFloatAsHalf(), compression).walk();
         }
     } catch (const Error&) {
         throw;

@@ -318,10 +318,10 @@ static void dense_export_round_trips(void** state) {
 /* Regression (fuzz_vdb): a VDB whose vec3 grid "ms" claims a 39-petabyte compressed block.
  * OpenVDB allocates what the file claims; the library must turn that into a clear error, and
  * lg_volume_open must not even read a grid it does not need. */
-/* Fuzzer findings (tests/fuzz/regressions): corrupt chunk sizes that OpenVDB 10 would act on —
- * allocating 39 PB, or reading 5 796 bytes into a node buffer that holds none (a heap overflow
- * inside OpenVDB). The layout check refuses both before OpenVDB reads a tree; `make test-asan`
- * runs this too. */
+/* Fuzzer findings (tests/fuzz/regressions): corrupt sizes that OpenVDB 10 would act on —
+ * allocating 39 PB, filling gigabyte strings, or reading 5 796 bytes into a node buffer that
+ * holds none (a heap overflow inside OpenVDB). The layout check refuses them before OpenVDB
+ * parses them; `make test-asan` runs this too. */
 static void expect_every_reader_refuses(const char* file, const char* why) {
     char path[1024];
     lg_volume* volume = NULL;
@@ -346,6 +346,11 @@ static void a_vdb_claiming_petabytes_is_refused(void** state) {
     expect_every_reader_refuses("vdb_blosc_claims_39PB.vdb", "lies outside the file");
 }
 
+static void a_vdb_whose_grid_name_claims_a_gigabyte_is_refused(void** state) {
+    (void)state;
+    expect_every_reader_refuses("vdb_descriptor_claims_gigabyte_name.vdb", "a grid name runs past the end of the file");
+}
+
 static void a_vdb_whose_chunk_would_overflow_openvdb_is_refused(void** state) {
     (void)state;
     expect_every_reader_refuses("openvdb10_blosc_raw_chunk_overflow.vdb", "a raw chunk claims 65520 bytes");
@@ -365,6 +370,7 @@ int main(void) {
         cmocka_unit_test(dense_export_round_trips),
         cmocka_unit_test(a_vdb_claiming_petabytes_is_refused),
         cmocka_unit_test(a_vdb_whose_chunk_would_overflow_openvdb_is_refused),
+        cmocka_unit_test(a_vdb_whose_grid_name_claims_a_gigabyte_is_refused),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
 }

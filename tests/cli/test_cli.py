@@ -76,6 +76,9 @@ def test_set_overrides_values(tmp_path):
     ("camera.fov=200", "'fov'"),
     ("multiple_scattering.graph.iterations=1000000000", "'iterations'"),
     ("lightz=[]", "lightz: unknown section"),
+    # Found by fuzz_scene: an index far past the end made the CLI allocate that many elements.
+    ("lights.99999999999.intensity=1", "index 99999999999 is past the end of 'lights' (size 1)"),
+    ("lights.5.intensity=1", "index 5 is past the end of 'lights' (size 1)"),
 ])
 def test_bad_values_name_the_key(tmp_path, override, fragment):
     scene = write_scene(tmp_path, SMALL_CLOUD)
