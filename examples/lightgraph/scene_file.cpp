@@ -157,9 +157,13 @@ void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
         while (std::getline(parts, part, '.')) {
             pointer += "/" + part;
             // An array index may address an element or append one, never pad the array up to it
-            // (lights.99999999=... would allocate that many nulls).
+            // (lights.99999999=... would allocate that many nulls). Past the end of the document a
+            // numeric part creates an array (as nlohmann's pointers do), which has no elements yet.
+            const bool digits = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+            if (!node && digits && part != "0")
+                throw Failure{"--set '" + o + "': index " + part + " is past the end of '" + parent + "' (size 0)",
+                              LG_ERROR_INVALID_ARGUMENT};
             if (node && node->is_array()) {
-                const bool digits = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
                 if (digits && (part.size() > 9 || std::stoul(part) > node->size()))
                     throw Failure{"--set '" + o + "': index " + part + " is past the end of '" + parent +
                                       "' (size " + std::to_string(node->size()) + ")",

@@ -53,7 +53,7 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     openvdb::initialize();
     if (!std::ifstream(path, std::ios::binary)) fail(Status::Io, "cannot open '" + path + "' for reading");
     openvdb::GridBase::Ptr base;
-    const VdbLayout layout = checkVdbLayout(path);  // before OpenVDB reads anything it could overflow on
+    const VdbLayout layout = checkVdbLayout(path, {kGridName});  // before OpenVDB parses anything
     try {
         openvdb::io::File file(path);
         file.open(false);

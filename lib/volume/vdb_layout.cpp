@@ -340,7 +340,7 @@ private:
 
 }  // namespace
 
-VdbLayout checkVdbLayout(const std::string& path) {
+VdbLayout checkVdbLayout(const std::string& path, const std::vector<std::string>& trees) {
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(Status::Io, "cannot open '" + path + "' for reading");
     in.seekg(0, std::ios_base::end);
@@ -402,7 +402,9 @@ VdbLayout checkVdbLayout(const std::string& path) {
             transform.read(in);
             if (!in) fail(Status::Format, label + ": truncated metadata");
             ValueLayout layout;
-            if (gd.isInstance() || !knownTree(gd.gridType(), layout)) {
+            const bool wanted = trees.empty() || std::find(trees.begin(), trees.end(), gd.gridName()) != trees.end() ||
+                                std::find(trees.begin(), trees.end(), name) != trees.end();
+            if (!wanted || gd.isInstance() || !knownTree(gd.gridType(), layout)) {
                 layoutOut.unchecked.insert(gd.gridName());
                 layoutOut.unchecked.insert(name);
                 continue;

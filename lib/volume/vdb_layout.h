@@ -8,19 +8,21 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 namespace lg {
 
 struct VdbLayout {
     // Names (as written and as unique names) of grids whose trees were not checked: other value
-    // types, point grids, instances. Their trees must not be read.
+    // types, point grids, instances, grids not asked for. Their trees must not be read.
     std::set<std::string> unchecked;
     bool checked(const std::string& grid) const { return unchecked.count(grid) == 0; }
 };
 
-// Checks every grid of the file whose tree it knows (scalar and vec3 values of the standard
-// 5-4-3 tree). Throws Status::Format naming the grid and the fault, Status::Io if the file
-// cannot be read.
-VdbLayout checkVdbLayout(const std::string& path);
+// Checks the file's header, descriptors and every grid's metadata, and walks the trees of the
+// grids named in `trees` (all grids if empty) that it knows: scalar and vec3 values of the
+// standard 5-4-3 tree. Throws Status::Format naming the grid and the fault, Status::Io if the
+// file cannot be read.
+VdbLayout checkVdbLayout(const std::string& path, const std::vector<std::string>& trees = {});
 
 }  // namespace lg

@@ -178,7 +178,8 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
     openvdb::GridBase::Ptr densityBase, emissionBase;
     std::string available;
     const std::string where = " in '" + path + "'";
-    const VdbLayout layout = checkVdbLayout(path);  // before OpenVDB reads anything it could overflow on
+    // Before OpenVDB parses anything it could overflow on; only the trees we read are walked.
+    const VdbLayout layout = checkVdbLayout(path, {options.densityGrid, options.emissionGrid});
     try {
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);

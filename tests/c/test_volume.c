@@ -322,7 +322,8 @@ static void dense_export_round_trips(void** state) {
  * allocating 39 PB, filling gigabyte strings, or reading 5 796 bytes into a node buffer that
  * holds none (a heap overflow inside OpenVDB). The layout check refuses them before OpenVDB
  * parses them; `make test-asan` runs this too. */
-static void expect_every_reader_refuses(const char* file, const char* why) {
+/* `open_status` / `open_why`: what lg_volume_open says, which reads only its own grids' trees. */
+static void expect_readers_refuse(const char* file, const char* why, lg_status open_status, const char* open_why) {
     char path[1024];
     lg_volume* volume = NULL;
     lg_vdb_info* info = NULL;
@@ -332,7 +333,7 @@ static void expect_every_reader_refuses(const char* file, const char* why) {
     const double origin[3] = {0, 0, 0};
     const float one = 1.0f;
     snprintf(path, sizeof path, "%s/%s", source ? source : ".", file);
-    LG_EXPECT_ERROR(lg_volume_open(ctx, path, NULL, &volume), LG_ERROR_FORMAT, why);
+    LG_EXPECT_ERROR(lg_volume_open(ctx, path, NULL, &volume), open_status, open_why);
     LG_EXPECT_ERROR(lg_vdb_inspect(ctx, path, &info), LG_ERROR_FORMAT, why);
     LG_CHECK(lg_volume_create_dense(ctx, &one, NULL, 1, 1, 1, 1.0, origin, &volume));
     LG_CHECK(lg_scene_create(ctx, volume, NULL, 0, NULL, &scene));
@@ -343,17 +344,21 @@ static void expect_every_reader_refuses(const char* file, const char* why) {
 
 static void a_vdb_claiming_petabytes_is_refused(void** state) {
     (void)state;
-    expect_every_reader_refuses("vdb_blosc_claims_39PB.vdb", "lies outside the file");
+    expect_readers_refuse("vdb_blosc_claims_39PB.vdb", "lies outside the file", LG_ERROR_FORMAT,
+                          "lies outside the file");
 }
 
 static void a_vdb_whose_grid_name_claims_a_gigabyte_is_refused(void** state) {
     (void)state;
-    expect_every_reader_refuses("vdb_descriptor_claims_gigabyte_name.vdb", "a grid name runs past the end of the file");
+    expect_readers_refuse("vdb_descriptor_claims_gigabyte_name.vdb", "a grid name runs past the end of the file",
+                          LG_ERROR_FORMAT, "a grid name runs past the end of the file");
 }
 
 static void a_vdb_whose_chunk_would_overflow_openvdb_is_refused(void** state) {
     (void)state;
-    expect_every_reader_refuses("openvdb10_blosc_raw_chunk_overflow.vdb", "a raw chunk claims 65520 bytes");
+    /* Only its "ms" grid is corrupt: opening it as a volume never touches that tree. */
+    expect_readers_refuse("openvdb10_blosc_raw_chunk_overflow.vdb", "a raw chunk claims 65520 bytes",
+                          LG_ERROR_NOT_FOUND, "no grid named 'density'");
 }
 
 int main(void) {

@@ -79,6 +79,7 @@ def test_set_overrides_values(tmp_path):
     # Found by fuzz_scene: an index far past the end made the CLI allocate that many elements.
     ("lights.99999999999.intensity=1", "index 99999999999 is past the end of 'lights' (size 1)"),
     ("lights.5.intensity=1", "index 5 is past the end of 'lights' (size 1)"),
+    ("extra.list.45777777777=1", "index 45777777777 is past the end of 'extra.list' (size 0)"),
 ])
 def test_bad_values_name_the_key(tmp_path, override, fragment):
     scene = write_scene(tmp_path, SMALL_CLOUD)
