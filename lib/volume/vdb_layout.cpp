@@ -44,6 +44,92 @@ bool knownTree(const std::string& type, ValueLayout& layout) {
     return true;
 }
 
+// Reads a stretch of the file [start, end) that a corrupt file may lie about: every read and
+// skip is checked against the end first, and reads go through a buffer of their own, so that
+// skipping many small chunks stays in memory instead of costing the stream a seek each.
+class ClaimReader {
+public:
+    // Starts at the stream's position; `label` names the file or grid and `limit` the end in
+    // messages ("the grid", "the file").
+    ClaimReader(std::istream& in, uint64_t end, std::string label, const char* limit)
+        : in_(in), at_(uint64_t(std::max<std::streamoff>(in.tellg(), 0))), streamAt_(at_), end_(end),
+          label_(std::move(label)), limit_(limit) {}
+
+    uint64_t position() const { return at_; }
+    uint64_t end() const { return end_; }
+
+    void readBytes(void* out, uint64_t n, const char* what) {
+        need(n, what);
+        char* to = static_cast<char*>(out);
+        while (n > 0) {
+            if (next_ == buffer_.size()) refill(what);
+            const size_t take = size_t(std::min<uint64_t>(n, buffer_.size() - next_));
+            std::memcpy(to, buffer_.data() + next_, take);
+            to += take;
+            next_ += take;
+            n -= take;
+        }
+    }
+    template <typename T>
+    T read(const char* what) {
+        T value;
+        readBytes(&value, sizeof value, what);
+        return value;
+    }
+    // A uint32 length and that many bytes, as io::readString stores them.
+    std::string string(const char* what) {
+        std::string text(read<uint32_t>(what), '\0');
+        readBytes(text.data(), text.size(), what);
+        return text;
+    }
+    // Blosc's 16-byte header (version, flags, type size, then the uncompressed, block and
+    // compressed sizes): decompression trusts it, so callers compare it with what they expect.
+    void bloscSizes(uint32_t& uncompressed, uint32_t& compressed, const char* what) {
+        unsigned char header[16];
+        readBytes(header, sizeof header, what);
+        std::memcpy(&uncompressed, header + 4, 4);
+        std::memcpy(&compressed, header + 12, 4);
+    }
+    static constexpr uint32_t kBloscHeaderBytes = 16;
+    void skip(uint64_t n, const char* what) {
+        need(n, what);
+        const uint64_t buffered = buffer_.size() - next_;
+        if (n <= buffered) {
+            next_ += size_t(n);
+            return;
+        }
+        in_.seekg(std::streamoff(n - buffered), std::ios_base::cur);
+        if (!in_) fault(std::string("cannot read ") + what);
+        streamAt_ += n - buffered;
+        buffer_.clear();
+        next_ = 0;
+    }
+    [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
+
+private:
+    void need(uint64_t n, const char* what) {
+        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of " + limit_);
+        at_ += n;
+    }
+    void refill(const char* what) {
+        buffer_.resize(size_t(std::min<uint64_t>(kBufferBytes, end_ - streamAt_)));
+        in_.read(buffer_.data(), std::streamsize(buffer_.size()));
+        if (!in_ || buffer_.empty()) fault(std::string("cannot read ") + what);
+        streamAt_ += buffer_.size();
+        next_ = 0;
+    }
+
+    static constexpr size_t kBufferBytes = size_t(1) << 20;
+    std::istream& in_;
+    uint64_t at_;        // file position of the next byte consumed
+    uint64_t streamAt_;  // file position of the stream: the end of the buffered bytes
+    const uint64_t end_;
+    const std::string label_;
+    const char* limit_;
+    std::vector<char> buffer_;
+    size_t next_ = 0;
+};
+
 // Reads one grid's topology and buffers the way RootNode / InternalNode / LeafNode and
 // io::readCompressedValues of OpenVDB 10 do, skipping the values.
 class GridWalker {
@@ -51,31 +137,32 @@ public:
     // `label` names the grid in messages; reading starts at the stream's position.
     GridWalker(std::istream& in, uint64_t end, const std::string& label, ValueLayout layout, bool half,
                uint32_t compression)
-        : in_(in), at_(uint64_t(std::max<std::streamoff>(in.tellg(), 0))), streamAt_(at_), end_(end), label_(label),
-          layout_(layout), half_(half && layout.halfBytes > 0), compression_(compression) {}
+        : in_(in, end, label, "the grid"), layout_(layout), half_(half && layout.halfBytes > 0),
+          compression_(compression) {}
 
     void walk() {
         nodes();
         // A grid written by OpenVDB ends where its last node does: anything else means this
         // walk and OpenVDB's reader would not see the same nodes.
-        if (at_ != end_)
-            fault("its nodes end at byte " + std::to_string(at_) + " but the grid at byte " + std::to_string(end_));
+        if (in_.position() != in_.end())
+            in_.fault("its nodes end at byte " + std::to_string(in_.position()) + " but the grid at byte " +
+                      std::to_string(in_.end()));
     }
 
 private:
     void nodes() {
-        skip(4, "the tree's buffer count");  // TreeBase::readTopology
-        skip(layout_.bytes, "the background value");
-        const uint32_t tiles = read<uint32_t>("the root tile count");
-        const uint32_t children = read<uint32_t>("the root child count");
+        in_.skip(4, "the tree's buffer count");  // TreeBase::readTopology
+        in_.skip(layout_.bytes, "the background value");
+        const uint32_t tiles = in_.read<uint32_t>("the root tile count");
+        const uint32_t children = in_.read<uint32_t>("the root child count");
         if (tiles == 0 && children == 0) return;  // an empty tree has no buffers
-        skip(uint64_t(tiles) * (12 + layout_.bytes + 1), "the root tiles");
+        in_.skip(uint64_t(tiles) * (12 + layout_.bytes + 1), "the root tiles");
         // The root keeps its children in a map by origin (a later duplicate replaces an earlier
         // one) and reads their buffers in that order.
         std::map<std::array<int32_t, 3>, std::vector<uint16_t>> roots;
         for (uint32_t c = 0; c < children; ++c) {
             std::array<int32_t, 3> origin{};
-            readBytes(origin.data(), sizeof origin, "a root child's origin");
+            in_.readBytes(origin.data(), sizeof origin, "a root child's origin");
             std::vector<uint16_t>& leaves = roots[origin];
             leaves.clear();
             internal(5, [&] { internal(4, [&] { leaves.push_back(mask(9, "a leaf's value mask")); }); });
@@ -83,7 +170,7 @@ private:
         for (const auto& [origin, leaves] : roots)
             for (const uint16_t active : leaves) {
                 if (mask(9, "a leaf buffer's value mask") != active)
-                    fault("a leaf's buffer and its topology disagree on its active voxels");
+                    in_.fault("a leaf's buffer and its topology disagree on its active voxels");
                 values(512, active);
             }
     }
@@ -93,7 +180,7 @@ private:
     void internal(int log2Dim, Child child) {
         const uint32_t size = 1u << (3 * log2Dim);
         std::vector<uint64_t> childMask(size / 64);
-        readBytes(childMask.data(), size / 8, "an internal node's child mask");
+        in_.readBytes(childMask.data(), size / 8, "an internal node's child mask");
         const uint32_t active = mask(3 * log2Dim, "an internal node's value mask");
         values(size, active);
         for (const uint64_t word : childMask)
@@ -104,7 +191,7 @@ private:
     uint32_t mask(int log2Size, const char* what) {
         const size_t words = (size_t(1) << log2Size) / 64;
         uint64_t buffer[512];  // up to 2^15 bits
-        readBytes(buffer, words * 8, what);
+        in_.readBytes(buffer, words * 8, what);
         uint32_t on = 0;
         for (size_t w = 0; w < words; ++w) on += uint32_t(__builtin_popcountll(buffer[w]));
         return on;
@@ -113,13 +200,13 @@ private:
     // io::readCompressedValues for a node of `count` values, `active` of them on in its mask.
     void values(uint32_t count, uint32_t active) {
         using namespace openvdb::io;
-        const int8_t metadata = read<int8_t>("a node's value metadata");
+        const int8_t metadata = in_.read<int8_t>("a node's value metadata");
         if (metadata == NO_MASK_AND_ONE_INACTIVE_VAL || metadata == MASK_AND_ONE_INACTIVE_VAL ||
             metadata == MASK_AND_TWO_INACTIVE_VALS)
-            skip(uint64_t(layout_.bytes) * (metadata == MASK_AND_TWO_INACTIVE_VALS ? 2 : 1), "inactive values");
+            in_.skip(uint64_t(layout_.bytes) * (metadata == MASK_AND_TWO_INACTIVE_VALS ? 2 : 1), "inactive values");
         if (metadata == MASK_AND_NO_INACTIVE_VALS || metadata == MASK_AND_ONE_INACTIVE_VAL ||
             metadata == MASK_AND_TWO_INACTIVE_VALS)
-            skip(count / 8, "a selection mask");
+            in_.skip(count / 8, "a selection mask");
         uint64_t stored = count;
         if ((compression_ & COMPRESS_ACTIVE_MASK) && metadata != NO_MASK_AND_ALL_VALS) stored = active;
         if (half_) {
@@ -134,91 +221,33 @@ private:
     void chunk(uint64_t expected) {
         using namespace openvdb::io;
         if (!(compression_ & (COMPRESS_BLOSC | COMPRESS_ZIP))) {
-            skip(expected, "raw values");
+            in_.skip(expected, "raw values");
             return;
         }
-        const int64_t claimed = read<int64_t>("a chunk size");
+        const int64_t claimed = in_.read<int64_t>("a chunk size");
         if (claimed <= 0) {  // stored uncompressed
             if (claimed == INT64_MIN || uint64_t(-claimed) != expected)
-                fault("a raw chunk claims " + std::to_string(claimed == INT64_MIN ? 0 : -claimed) +
+                in_.fault("a raw chunk claims " + std::to_string(claimed == INT64_MIN ? 0 : -claimed) +
                       " bytes where its node holds " + std::to_string(expected));
-            skip(expected, "a raw chunk");
+            in_.skip(expected, "a raw chunk");
             return;
         }
         if (compression_ & COMPRESS_BLOSC) {
-            // Blosc's own header: version, flags, type size, then uncompressed, block and
-            // compressed sizes. Decompression trusts it, so it must match the chunk.
-            unsigned char header[16];
-            if (claimed < 16) fault("a Blosc chunk of " + std::to_string(claimed) + " bytes has no header");
-            readBytes(header, sizeof header, "a Blosc header");
+            if (claimed < ClaimReader::kBloscHeaderBytes)
+                in_.fault("a Blosc chunk of " + std::to_string(claimed) + " bytes has no header");
             uint32_t uncompressed, compressed;
-            std::memcpy(&uncompressed, header + 4, 4);
-            std::memcpy(&compressed, header + 12, 4);
+            in_.bloscSizes(uncompressed, compressed, "a Blosc header");
             if (uncompressed != expected || compressed != uint64_t(claimed))
-                fault("a Blosc chunk claims " + std::to_string(uncompressed) + " bytes in " +
+                in_.fault("a Blosc chunk claims " + std::to_string(uncompressed) + " bytes in " +
                       std::to_string(compressed) + " where its node holds " + std::to_string(expected) + " in " +
                       std::to_string(claimed));
-            skip(uint64_t(claimed) - sizeof header, "a Blosc chunk");
+            in_.skip(uint64_t(claimed) - ClaimReader::kBloscHeaderBytes, "a Blosc chunk");
         } else {
-            skip(uint64_t(claimed), "a zip chunk");  // zlib bounds its output by the node's size
+            in_.skip(uint64_t(claimed), "a zip chunk");  // zlib bounds its output by the node's size
         }
     }
 
-    template <typename T>
-    T read(const char* what) {
-        T value;
-        readBytes(&value, sizeof value, what);
-        return value;
-    }
-    // Reads go through a buffer of their own, so that skipping the many small chunks stays in
-    // memory instead of costing the stream a seek each (a third of OpenVDB's read time before).
-    void readBytes(void* out, uint64_t n, const char* what) {
-        need(n, what);
-        char* to = static_cast<char*>(out);
-        while (n > 0) {
-            if (next_ == buffer_.size()) refill(what);
-            const size_t take = size_t(std::min<uint64_t>(n, buffer_.size() - next_));
-            std::memcpy(to, buffer_.data() + next_, take);
-            to += take;
-            next_ += take;
-            n -= take;
-        }
-    }
-    void skip(uint64_t n, const char* what) {
-        need(n, what);
-        const uint64_t buffered = buffer_.size() - next_;
-        if (n <= buffered) {
-            next_ += size_t(n);
-            return;
-        }
-        in_.seekg(std::streamoff(n - buffered), std::ios_base::cur);
-        if (!in_) fault(std::string("cannot read ") + what);
-        streamAt_ += n - buffered;
-        buffer_.clear();
-        next_ = 0;
-    }
-    void refill(const char* what) {
-        buffer_.resize(size_t(std::min<uint64_t>(kBufferBytes, end_ - streamAt_)));
-        in_.read(buffer_.data(), std::streamsize(buffer_.size()));
-        if (!in_ || buffer_.empty()) fault(std::string("cannot read ") + what);
-        streamAt_ += buffer_.size();
-        next_ = 0;
-    }
-    // Every read and skip passes here first, so the position is tracked, not asked of the stream.
-    void need(uint64_t n, const char* what) {
-        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the grid");
-        at_ += n;
-    }
-    [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
-
-    static constexpr size_t kBufferBytes = size_t(1) << 20;
-    std::istream& in_;
-    uint64_t at_;        // file position of the next byte the walk consumes
-    uint64_t streamAt_;  // file position of the stream: the end of the buffered bytes
-    std::vector<char> buffer_;
-    size_t next_ = 0;
-    const uint64_t end_;
-    const std::string label_;
+    ClaimReader in_;
     const ValueLayout layout_;
     const bool half_;
     const uint32_t compression_;
@@ -230,112 +259,77 @@ private:
 // Leaves the stream where it found it, for OpenVDB to parse the same bytes.
 class LengthCheck {
 public:
-    LengthCheck(std::istream& in, uint64_t fileSize, std::string label)
-        : in_(in), start_(in.tellg()), at_(uint64_t(std::max<std::streamoff>(start_, 0))), end_(fileSize),
-          label_(std::move(label)) {}
+    LengthCheck(std::istream& in, uint64_t fileSize, const std::string& label)
+        : stream_(in), start_(in.tellg()), in_(in, fileSize, label, "the file") {}
     ~LengthCheck() {
-        in_.clear();
-        in_.seekg(start_);
+        stream_.clear();
+        stream_.seekg(start_);
     }
 
     // GridDescriptor::read: unique name, type name, instance parent, three stream positions.
     void descriptor() {
-        string("a grid name");
-        string("a grid type");
-        string("an instance parent name");
-        skip(24, "grid positions");
+        in_.string("a grid name");
+        in_.string("a grid type");
+        in_.string("an instance parent name");
+        in_.skip(24, "grid positions");
     }
 
     // MetaMap::readMeta: a count, then name, type name, byte count and value per entry.
     void metaMap() {
-        const uint32_t count = u32("a metadata count");
+        const uint32_t count = in_.read<uint32_t>("a metadata count");
         for (uint32_t i = 0; i < count; ++i) {
-            string("a metadata name");
-            const std::string type = string("a metadata type");
-            const uint32_t bytes = u32("a metadata size");
+            in_.string("a metadata name");
+            const std::string type = in_.string("a metadata type");
+            const uint32_t bytes = in_.read<uint32_t>("a metadata size");
             if (type == openvdb::io::DelayedLoadMetadata::staticTypeName()) {
                 delayedLoad(bytes);
             } else if (openvdb::Metadata::isRegisteredType(type) && type != openvdb::StringMetadata::staticTypeName()) {
                 // A fixed-size value is read at its own size, whatever the file says.
                 const openvdb::Index32 own = openvdb::Metadata::createMetadata(type)->size();
                 if (bytes != own)
-                    fault("a " + type + " metadata value claims " + std::to_string(bytes) + " bytes, not " +
-                          std::to_string(own));
-                skip(bytes, "a metadata value");
+                    in_.fault("a " + type + " metadata value claims " + std::to_string(bytes) + " bytes, not " +
+                              std::to_string(own));
+                in_.skip(bytes, "a metadata value");
             } else {
-                skip(bytes, "a metadata value");  // strings and unknown types are read at the claimed size
+                in_.skip(bytes, "a metadata value");  // strings and unknown types are read at the claimed size
             }
         }
     }
 
     // math::Transform::read begins with its map's type name.
-    void transformName() { string("a transform type"); }
+    void transformName() { in_.string("a transform type"); }
 
 private:
     // io::DelayedLoadMetadata (per-leaf masks and compressed sizes, often Blosc-compressed): the
     // counts it allocates must fit the file, and each Blosc header must promise what it holds.
     void delayedLoad(uint32_t bytes) {
         if (bytes == 0) return;
-        const uint64_t startAt = at_;
-        const uint32_t count = u32("a delayed-load count");
-        if (count > end_ / 64) fault("delayed-load metadata claims " + std::to_string(count) + " leaves");
+        const uint64_t startAt = in_.position();
+        const uint32_t count = in_.read<uint32_t>("a delayed-load count");
+        if (count > in_.end() / 64) in_.fault("delayed-load metadata claims " + std::to_string(count) + " leaves");
         for (const uint32_t valueBytes : {1u, 8u}) {  // the masks, then the compressed sizes
-            const uint32_t stored = u32("a delayed-load buffer size");
+            const uint32_t stored = in_.read<uint32_t>("a delayed-load buffer size");
             if (valueBytes == 8 && stored == UINT32_MAX) break;  // no compressed sizes
             if (stored == 0) {
-                skip(uint64_t(count) * valueBytes, "a delayed-load buffer");
+                in_.skip(uint64_t(count) * valueBytes, "a delayed-load buffer");
                 continue;
             }
-            unsigned char header[16];
-            if (stored < sizeof header) fault("a delayed-load Blosc buffer has no header");
-            read(header, sizeof header, "a delayed-load Blosc header");
+            if (stored < ClaimReader::kBloscHeaderBytes) in_.fault("a delayed-load Blosc buffer has no header");
             uint32_t uncompressed, compressed;
-            std::memcpy(&uncompressed, header + 4, 4);
-            std::memcpy(&compressed, header + 12, 4);
+            in_.bloscSizes(uncompressed, compressed, "a delayed-load Blosc header");
             // OpenVDB pads buffers under 128 bytes up to 128 before compressing them.
             const uint64_t values = uint64_t(count) * valueBytes;
             if (uncompressed < values || uncompressed > std::max<uint64_t>(values, 128) || compressed != stored)
-                fault("a delayed-load Blosc buffer does not match its count");
-            skip(stored - sizeof header, "a delayed-load buffer");
+                in_.fault("a delayed-load Blosc buffer does not match its count");
+            in_.skip(stored - ClaimReader::kBloscHeaderBytes, "a delayed-load buffer");
         }
-        if (at_ - startAt > bytes) fault("delayed-load metadata runs past its size");
-        skip(bytes - (at_ - startAt), "delayed-load metadata");
+        if (in_.position() - startAt > bytes) in_.fault("delayed-load metadata runs past its size");
+        in_.skip(bytes - (in_.position() - startAt), "delayed-load metadata");
     }
 
-    std::string string(const char* what) {
-        const uint32_t n = u32(what);
-        need(n, what);
-        std::string text(n, '\0');
-        in_.read(text.data(), std::streamsize(n));
-        if (!in_) fault(std::string("cannot read ") + what);
-        return text;
-    }
-    uint32_t u32(const char* what) {
-        uint32_t value = 0;
-        read(&value, sizeof value, what);
-        return value;
-    }
-    void read(void* out, uint64_t n, const char* what) {
-        need(n, what);
-        in_.read(static_cast<char*>(out), std::streamsize(n));
-        if (!in_) fault(std::string("cannot read ") + what);
-    }
-    void skip(uint64_t n, const char* what) {
-        need(n, what);
-        in_.seekg(std::streamoff(n), std::ios_base::cur);
-        if (!in_) fault(std::string("cannot read ") + what);
-    }
-    void need(uint64_t n, const char* what) {
-        if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of the file");
-        at_ += n;
-    }
-    [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
-
-    std::istream& in_;
+    std::istream& stream_;
     const std::streamoff start_;
-    uint64_t at_;
-    const uint64_t end_;
-    const std::string label_;
+    ClaimReader in_;
 };
 
 }  // namespace
