@@ -51,7 +51,6 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
 
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
-    if (!std::ifstream(path, std::ios::binary)) fail(Status::Io, "cannot open '" + path + "' for reading");
     openvdb::GridBase::Ptr base;
     const VdbLayout layout = checkVdbLayout(path, {kGridName});  // before OpenVDB parses anything
     try {

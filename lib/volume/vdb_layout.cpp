@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -111,8 +110,11 @@ private:
         if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of " + limit_);
         at_ += n;
     }
+    // Refills grow from 64 KB to 1 MB: a few descriptor or metadata lengths read little, a tree
+    // walk soon reads in large blocks.
     void refill(const char* what) {
-        buffer_.resize(size_t(std::min<uint64_t>(kBufferBytes, end_ - streamAt_)));
+        buffer_.resize(size_t(std::min<uint64_t>(refillBytes_, end_ - streamAt_)));
+        refillBytes_ = std::min(refillBytes_ * 2, kBufferBytes);
         in_.read(buffer_.data(), std::streamsize(buffer_.size()));
         if (!in_ || buffer_.empty()) fault(std::string("cannot read ") + what);
         streamAt_ += buffer_.size();
@@ -128,6 +130,7 @@ private:
     const char* limit_;
     std::vector<char> buffer_;
     size_t next_ = 0;
+    size_t refillBytes_ = size_t(1) << 16;
 };
 
 // Reads one grid's topology and buffers the way RootNode / InternalNode / LeafNode and

@@ -22,7 +22,7 @@ struct VdbLayout {
 // Checks the file's header, descriptors and every grid's metadata, and walks the trees of the
 // grids named in `trees` (all grids if empty) that it knows: scalar and vec3 values of the
 // standard 5-4-3 tree. Throws Status::Format naming the grid and the fault, Status::Io if the
-// file cannot be read.
+// file cannot be opened ("cannot open '<path>' for reading").
 VdbLayout checkVdbLayout(const std::string& path, const std::vector<std::string>& trees = {});
 
 }  // namespace lg

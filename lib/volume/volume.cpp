@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -168,10 +167,6 @@ bool SpanWalker::next(double& t0, double& t1) {
 
 std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOpenOptions& options) {
     initializeOpenVdb();
-    {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
-    }
     // Only the grids asked for are read: descriptors and metadata first (names and types), then
     // those grids' trees — not every grid in the file (faster for multi-grid caches, and a
     // corrupt grid we do not use cannot fail the open).
@@ -332,10 +327,6 @@ void writeVolume(const Volume& volume, const std::string& path) {
 
 std::vector<VdbGridInfo> inspectVdb(const std::string& path) {
     initializeOpenVdb();
-    {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe) fail(Status::Io, "cannot open '" + path + "' for reading");
-    }
     std::vector<VdbGridInfo> infos;
     const VdbLayout layout = checkVdbLayout(path);
     try {
