@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(LightGraph VERSION 0.1.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
+project(LightGraph VERSION 0.2.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
         LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -71,6 +71,7 @@ add_library(lightgraph_objects OBJECT
   lib/graph/graph_build.cpp
   lib/graph/shortest_paths.cpp
   lib/msg/bake.cpp
+  lib/msg/calibration.cpp
   lib/msg/msg_io.cpp
   lib/render/integrator.cpp
   lib/render/settings.cpp

@@ -48,7 +48,7 @@ extern "C" {
  * ========================================================================================== */
 
 #define LG_VERSION_MAJOR 0
-#define LG_VERSION_MINOR 1
+#define LG_VERSION_MINOR 2
 #define LG_VERSION_PATCH 0
 /* Encoded as MAJOR*10000 + MINOR*100 + PATCH. */
 #define LG_VERSION_NUMBER (LG_VERSION_MAJOR * 10000 + LG_VERSION_MINOR * 100 + LG_VERSION_PATCH)
@@ -385,6 +385,19 @@ LG_API lg_status lg_msg_info(const lg_msg* msg, double* voxel_size, uint64_t* ac
 /* CPU seconds of a bake stage: "lighting", "diffusion" (summed over iterations) or
  * "rasterization" (wall clock). 0 for an MSG read from a file. */
 LG_API lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, double* seconds);
+/* What the bake's path-traced probes measured (scope "msg" parameter calibration), by name:
+ *  "probes"          number of probes (0: the MSG was not calibrated);
+ *  "estimated_error" relative RMS error of the MS term at the probes, net of their own noise
+ *                    (mass-weighted, over the volume: the bake's own estimate of its error);
+ *  "energy_error"    relative standard error of the MS energy the probes measured;
+ *  "graph_ratio"     the probes' MS energy / the graph's estimate before correction (luminance);
+ *  "graph_error"     estimated_error of the uncorrected graph estimate scaled by graph_ratio;
+ *  "ms_to_single"    multiply / singly scattered fluence at the probes;
+ *  "skipped"         1 when that ratio was below skip_below and no light was diffused, else 0;
+ *  "seconds"         wall clock of probes and correction.
+ * Kept in the MSG's .vdb file, so an MSG read back reports the same figures.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, unknown figure). Since 0.2. */
+LG_API lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* value);
 /* Sum over the vertices of iteration `iteration` of the light they received and of the light
  * after diffusion (equal up to rounding: diffusion conserves energy). Baked MSGs only. */
 LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3],

@@ -103,6 +103,23 @@ Msg multipleScattering(Loaded& l, const CommonOptions& common, const std::string
         std::printf("create-graph %.2f s (CPU: points %.2f, edges %.2f, paths %.2f)\n", graphSeconds, points, edges, paths);
         std::printf("bake-MSG     %.2f s (CPU: lighting %.2f, diffusion %.2f; rasterization %.2f)\n",
                     secondsSince(start) - graphSeconds, lighting, diffusion, raster);
+        double probes = 0, estimated = 0, energy = 0, ratio = 0, graphError = 0, msToSingle = 0, skipped = 0, probeSeconds = 0;
+        lg_msg_quality(msg.get(), "probes", &probes);
+        lg_msg_quality(msg.get(), "skipped", &skipped);
+        lg_msg_quality(msg.get(), "estimated_error", &estimated);
+        lg_msg_quality(msg.get(), "energy_error", &energy);
+        lg_msg_quality(msg.get(), "graph_ratio", &ratio);
+        lg_msg_quality(msg.get(), "graph_error", &graphError);
+        lg_msg_quality(msg.get(), "ms_to_single", &msToSingle);
+        lg_msg_quality(msg.get(), "seconds", &probeSeconds);
+        if (skipped > 0)
+            std::printf("quality      multiple scattering %.2f%% of single: bake skipped\n", 100 * msToSingle);
+        else if (probes > 0)
+            std::printf("quality      estimated MS error %.1f%% (energy +/-%.1f%%; graph alone x%.2f, error %.1f%%), "
+                        "MS/SS %.2f, %d probes in %.2f s\n",
+                        100 * estimated, 100 * energy, ratio, 100 * graphError, msToSingle, int(probes), probeSeconds);
+        else
+            std::printf("quality      not calibrated (calibration off)\n");
     }
     return msg;
 }

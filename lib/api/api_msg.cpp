@@ -208,6 +208,29 @@ lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, double* sec
     });
 }
 
+lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* value) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(figure, "figure");
+        require(value, "value");
+        const std::string f = figure;
+        const lg::Msg& m = *msg->msg;
+        const lg::CalibrationReport& r = m.calibration;
+        if (f == "probes") *value = r.probes;
+        else if (f == "estimated_error") *value = r.estimatedError;
+        else if (f == "energy_error") *value = r.energyError;
+        else if (f == "graph_ratio") *value = r.graphRatio.luminance();
+        else if (f == "graph_error") *value = r.graphError;
+        else if (f == "ms_to_single") *value = r.msToSingle;
+        else if (f == "skipped") *value = m.skipped ? 1 : 0;
+        else if (f == "seconds") *value = r.seconds;
+        else
+            lg::fail(Status::InvalidArgument, "unknown figure '" + f +
+                                                  "'; expected probes, estimated_error, energy_error, graph_ratio, "
+                                                  "graph_error, ms_to_single, skipped or seconds");
+    });
+}
+
 lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3], double diffused[3]) {
     return guard(__func__, [&] {
         require(msg, "msg");

@@ -67,9 +67,9 @@ std::vector<ParamSpec> buildRegistry() {
                    "Emission-grid value mapped to ramp position 0."),
         floatParam("shading", "emission_temperature_max", 1.0, -kBig, kBig, false,
                    "Emission-grid value mapped to ramp position 1 (must exceed the minimum)."),
-        floatParam("shading", "scatter_scale", 1.27, 0, kBig, false,
-                   "Multiplier of multiple scattering read from the multiple-scattering grid (default "
-                   "fitted against a path tracer on the procedural cloud, docs/trade.md)."),
+        floatParam("shading", "scatter_scale", 1.0, 0, kBig, false,
+                   "Multiplier of multiple scattering read from the multiple-scattering grid (1: as the "
+                   "probes calibrated it, docs/multiple-scattering.md)."),
         float3Param("shading", "scatter_tint", {1, 1, 1}, 0, kBig,
                     "Per-channel multiplier of multiple scattering (the original's inverse scattering "
                     "tint in legacy mode)."),
@@ -133,6 +133,23 @@ std::vector<ParamSpec> buildRegistry() {
                     "received light, as the original LightGraph."),
         intParam("msg", "escape_directions", 16, 1, 1024,
                  "Directions per vertex that estimate the chance P of scattering again (energy_model escape)."),
+        stringParam("msg", "calibration", "auto",
+                    "Path-traced probes that measure the multiple scattering the grid should hold and "
+                    "correct it in space: 'probes', 'off', or 'auto' (probes with energy_model escape, "
+                    "off with conserve)."),
+        intParam("msg", "probes", 8192, 16, 1000000,
+                 "Probe positions (drawn in proportion to density), each estimated by two random walks."),
+        intParam("msg", "probe_kernel", 128, 2, 1000000,
+                 "Probes under the correction's Gaussian kernel, on average: larger is smoother and "
+                 "less noisy, smaller follows the probes more closely."),
+        stringParam("msg", "probe_weighting", "visible",
+                    "Where probes go: 'visible' — in proportion to density times the mean transmittance "
+                    "to outside (what any camera sees), 'mass' — in proportion to density."),
+        floatParam("msg", "probe_step", 1.0, 0.05, 1e4, false,
+                   "Step, in density voxels, of the probes' free flights and shadow rays."),
+        floatParam("msg", "skip_below", 0.01, 0, 1, false,
+                   "Skip the bake (an MSG of zeros, with a log line) when the probes find multiple "
+                   "scattering below this fraction of single scattering; 0 never skips."),
 
         // --- light: lg_light_create
         float3Param("light", "direction", {0, -1, 0}, -kBig, kBig,

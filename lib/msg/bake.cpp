@@ -34,6 +34,8 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
         fail(Status::InvalidArgument, "parameter 'energy_model' is '" + model + "': use 'escape' or 'conserve'");
     s.escapeEnergy = model == "escape";
     s.escapeDirections = int(p.getInt("escape_directions"));
+    s.calibration = CalibrationSettings::fromParams(p, s.escapeEnergy);
+    s.skipBelow = p.getFloat("skip_below");
     return s;
 }
 
@@ -207,7 +209,10 @@ std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
         << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight
         << " points_per_cell=" << b.pointsPerCell << " light_sample_scale=" << b.lightSampleScale
         << " cutoff=" << b.cutoff << " msg_seed=" << b.seed
-        << " energy_model=" << (b.escapeEnergy ? "escape" : "conserve") << " escape_directions=" << b.escapeDirections;
+        << " energy_model=" << (b.escapeEnergy ? "escape" : "conserve") << " escape_directions=" << b.escapeDirections
+        << " calibration=" << (b.calibration.enabled ? "probes" : "off") << " probes=" << b.calibration.probes
+        << " probe_kernel=" << b.calibration.kernelProbes << " probe_step=" << b.calibration.step
+        << " skip_below=" << b.skipBelow;
     return out.str();
 }
 
@@ -282,12 +287,49 @@ std::unique_ptr<MsgGrid> rasterize(const Context& context, const Volume& volume,
     return grid;
 }
 
+// The probes of a bake that calibrates (none otherwise), and whether they show multiple
+// scattering too weak to be worth a bake.
+struct BakeProbes {
+    ProbeSet probes;
+    bool skip = false;
+};
+
+BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSettings& settings) {
+    BakeProbes out;
+    if (!settings.calibration.enabled) return out;
+    out.probes = traceProbes(context, lights, settings.calibration);
+    const double ratio = out.probes.msToSingle();
+    out.skip = !out.probes.positions.empty() && ratio < settings.skipBelow;
+    if (out.skip) {
+        std::ostringstream line;
+        line << "bake: multiple scattering is " << 100 * ratio << "% of single scattering at the probes (skip_below "
+             << 100 * settings.skipBelow << "%): no light diffused, the MSG is zero";
+        context.log(LogLevel::Info, line.str());
+    }
+    return out;
+}
+
+// Corrects a rasterised grid with the bake's probes and records what they measured.
+void applyProbes(const Context& context, const Scene& lights, const BakeProbes& probed, const BakeSettings& settings,
+                 MsgGrid& grid, Msg& msg) {
+    msg.skipped = probed.skip;
+    if (probed.probes.positions.empty() || probed.skip) return;
+    msg.calibration = calibrateMsg(context, lights, probed.probes, grid, settings.calibration);
+    const CalibrationReport& r = msg.calibration;
+    std::ostringstream line;
+    line << "bake: " << r.probes << " probes in " << r.seconds << " s; graph estimate x" << r.graphRatio.luminance()
+         << " of the probes' multiple scattering (relative error " << r.graphError << "), corrected: relative error "
+         << r.estimatedError << ", energy +/-" << r.energyError << "; multiple/single scattering " << r.msToSingle;
+    context.log(LogLevel::Info, line.str());
+}
+
 }  // namespace
 
 std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, std::shared_ptr<const Scene> lights,
                                    const BakeSettings& settings) {
     using clock = std::chrono::steady_clock;
     checkCompatible(*graph.scene, *lights);
+    const BakeProbes probed = probeBake(context, *lights, settings);
     const int iterations = int(graph.iterations.size());
     std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
     std::vector<double> seconds(size_t(iterations) * 2, 0.0);
@@ -309,6 +351,12 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
                 const GraphIteration& it = graph.iterations[size_t(i)];
                 VertexLight& v = vertices[size_t(i)];
                 const auto t0 = clock::now();
+                if (probed.skip) {
+                    v.received.assign(it.points.size(), Rgb());
+                    v.diffused.assign(it.points.size(), Rgb());
+                    progress.advance(2 * it.points.size());
+                    continue;
+                }
                 v.received.resize(it.points.size());
                 for (size_t p = 0; p < it.points.size(); ++p) {
                     if (p % 64 == 63 && !progress.advance(64)) return;
@@ -331,7 +379,9 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     const auto t2 = clock::now();
     double radius = 0;
     auto grid = rasterize(context, *lights->volume, vertices, settings, radius);
+    MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(lights, std::move(grid));
+    applyProbes(context, *lights, probed, settings, raw, *msg);
     msg->vertices = std::move(vertices);
     msg->kernelRadius = radius;
     msg->parameters = describeSettings(graph.settings, settings);
@@ -371,7 +421,10 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
     const auto t0 = clock::now();
     double radius = 0;
     auto grid = rasterize(context, volume, vertices, settings, radius);
-    auto msg = std::make_shared<Msg>(std::move(scene), std::move(grid));
+    const BakeProbes probed = probeBake(context, *scene, settings);
+    MsgGrid& raw = *grid;
+    auto msg = std::make_shared<Msg>(scene, std::move(grid));
+    applyProbes(context, *scene, probed, settings, raw, *msg);
     msg->kernelRadius = radius;
     std::ostringstream parameters;
     parameters << "iterations=" << vertices.size() << " (merged) grid_factor=" << settings.gridFactor

@@ -11,6 +11,7 @@
 #include "core/context.h"
 #include "core/math.h"
 #include "graph/graph.h"
+#include "msg/calibration.h"
 #include "scene/scene.h"
 
 namespace lg {
@@ -32,6 +33,10 @@ struct BakeSettings {
     // there meets the medium again (1 − mean transmittance to outside over escapeDirections).
     bool escapeEnergy = true;
     int escapeDirections = 16;
+    CalibrationSettings calibration;  // path-traced probes that correct the grid (calibration.h)
+    // The bake is skipped (an MSG of zeros) when the probes find multiple scattering below this
+    // fraction of single scattering; 0 never skips.
+    double skipBelow = 0.01;
 
     static BakeSettings fromParams(const ParamReader& params);
 };
@@ -64,6 +69,8 @@ public:
     double secondsLighting = 0, secondsDiffusion = 0, secondsRasterization = 0;
     std::string parameters;  // "name=value ..." of the graph and bake, for the file's metadata
     double kernelRadius = 0;
+    CalibrationReport calibration;  // probes == 0: not calibrated
+    bool skipped = false;           // multiple scattering negligible: no light was diffused
 
 private:
     std::shared_ptr<const Scene> scene_;

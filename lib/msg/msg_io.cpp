@@ -31,6 +31,15 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
     grid->insertMeta("lightgraph_bounds_min", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMin())));
     grid->insertMeta("lightgraph_bounds_max", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMax())));
     grid->insertMeta("lightgraph_kernel_radius", openvdb::DoubleMetadata(msg.kernelRadius));
+    const CalibrationReport& q = msg.calibration;  // what lg_msg_quality reports
+    grid->insertMeta("lightgraph_probes", openvdb::Int32Metadata(q.probes));
+    grid->insertMeta("lightgraph_skipped", openvdb::Int32Metadata(msg.skipped ? 1 : 0));
+    grid->insertMeta("lightgraph_graph_ratio", openvdb::Vec3DMetadata(openvdb::Vec3d(q.graphRatio.r, q.graphRatio.g, q.graphRatio.b)));
+    grid->insertMeta("lightgraph_estimated_error", openvdb::DoubleMetadata(q.estimatedError));
+    grid->insertMeta("lightgraph_energy_error", openvdb::DoubleMetadata(q.energyError));
+    grid->insertMeta("lightgraph_graph_error", openvdb::DoubleMetadata(q.graphError));
+    grid->insertMeta("lightgraph_ms_to_single", openvdb::DoubleMetadata(q.msToSingle));
+    grid->insertMeta("lightgraph_probe_seconds", openvdb::DoubleMetadata(q.seconds));
     openvdb::GridPtrVec grids{grid};
     if (withVolume) {
         // One file a host loads as a volume object: its density (and emission) with the ms grid.
@@ -93,6 +102,19 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();
+    CalibrationReport& q = msg->calibration;
+    const auto number = [&](const char* key, double& out) {
+        if (const auto m = grid->getMetadata<openvdb::DoubleMetadata>(key)) out = m->value();
+    };
+    if (const auto m = grid->getMetadata<openvdb::Int32Metadata>("lightgraph_probes")) q.probes = std::max(0, m->value());
+    if (const auto m = grid->getMetadata<openvdb::Int32Metadata>("lightgraph_skipped")) msg->skipped = m->value() != 0;
+    if (const auto m = grid->getMetadata<openvdb::Vec3DMetadata>("lightgraph_graph_ratio"))
+        q.graphRatio = Rgb(float(m->value().x()), float(m->value().y()), float(m->value().z()));
+    number("lightgraph_estimated_error", q.estimatedError);
+    number("lightgraph_energy_error", q.energyError);
+    number("lightgraph_graph_error", q.graphError);
+    number("lightgraph_ms_to_single", q.msToSingle);
+    number("lightgraph_probe_seconds", q.seconds);
     return msg;
 }
 

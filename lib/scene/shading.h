@@ -39,7 +39,7 @@ struct Shading {
     float emissionScale = 0;
     ColorRamp emissionRamp;
     float temperatureMin = 0, temperatureMax = 1;
-    float scatterScale = 1.27f, scatterMaskPower = 1.0f;  // multiple-scattering lookup
+    float scatterScale = 1.0f, scatterMaskPower = 1.0f;  // multiple-scattering lookup
     Rgb scatterTint{1.0f};
     bool emissionIsRadiance = false;  // emission_model "opacity": radiance weighted by opacity
 

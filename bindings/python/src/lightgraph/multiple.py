@@ -199,6 +199,14 @@ class Msg(Handle):
         check(lib.lg_msg_stage_seconds(self.cdata, stage.encode(), out))
         return out[0]
 
+    def quality(self, figure: str) -> float:
+        """A figure the bake's path-traced probes measured: "estimated_error" (relative RMS error
+        of the MS term at the probes), "energy_error", "graph_ratio", "graph_error",
+        "ms_to_single", "probes", "skipped" or "seconds" (see lg_msg_quality)."""
+        out = ffi.new("double*")
+        check(lib.lg_msg_quality(self.cdata, figure.encode(), out))
+        return out[0]
+
     def vertex_energy(self, iteration: int) -> Tuple[Tuple[float, float, float], Tuple[float, float, float]]:
         """(received, diffused) light summed over the vertices of one iteration."""
         received, diffused = ffi.new("double[3]"), ffi.new("double[3]")

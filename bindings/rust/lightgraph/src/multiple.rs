@@ -180,6 +180,16 @@ impl Msg {
         Ok((voxel, active))
     }
 
+    /// A figure the bake's path-traced probes measured ("estimated_error", "energy_error",
+    /// "graph_ratio", "graph_error", "ms_to_single", "probes", "skipped", "seconds"; see
+    /// `lg_msg_quality`).
+    pub fn quality(&self, figure: &str) -> Result<f64> {
+        let figure = c_string(figure, "figure")?;
+        let mut out = 0.0;
+        check(unsafe { sys::lg_msg_quality(self.raw(), figure.as_ptr(), &mut out) })?;
+        Ok(out)
+    }
+
     /// (received, diffused) light summed over one iteration's vertices.
     pub fn vertex_energy(&self, iteration: usize) -> Result<([f64; 3], [f64; 3])> {
         let (mut received, mut diffused) = ([0.0; 3], [0.0; 3]);

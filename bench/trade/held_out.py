@@ -1,0 +1,170 @@
+"""Multiple-scattering accuracy on the study scenes and on held-out scenes against Mitsuba 3.
+
+For each scene: a Mitsuba reference (full, and single scattering only: max_depth 2; cached in
+bench/out/trade/cache), our render at λ = 25 with the physical defaults, and the figures the
+issue's targets are stated in: the MS energy ratio, the MS relative RMSE inside the volume
+(alpha > 0.01) and the full image's, all with the reference's own noise removed; plus what the
+bake says of itself (lg_msg_quality). Scenes:
+
+  study     cloud, plume, fire (bench/trade/scenes.py) and thick (the demo cloud at density
+            scale 32, albedo 0.99: the fourth study scene)
+  held-out  cloud7 (another procedural cloud, one sun, σ_s 12, σ_a 1), plume_sun (plume, another
+            sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999)
+
+    .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, List
+
+import numpy as np
+
+import lightgraph as lg
+import scenes
+
+
+def _albedo_coefficients(albedo: float, extinction: float = 1.6):
+    return {"scattering": (albedo * extinction,) * 3, "absorption": ((1 - albedo) * extinction,) * 3}
+
+
+def thick(ctx, albedo=0.99):
+    volume = lg.Volume.procedural("cloud", resolution=128, context=ctx)
+    lights = [lg.DistantLight(direction=(0.6, -0.55, -0.45), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx),
+              lg.EnvironmentLight(color=(0.35, 0.5, 0.8), intensity=0.35, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, density_scale=32.0, context=ctx, **_albedo_coefficients(albedo))
+    return scene, lg.Camera(position=(0.0, 0.35, 4.6), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
+def cloud7(ctx):
+    volume = lg.Volume.procedural("cloud", resolution=128, seed=7, context=ctx)
+    lights = [lg.DistantLight(direction=(-0.3, -0.8, 0.5), intensity=5.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(12.0,) * 3, absorption=(1.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(2.5, 0.8, 3.8), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
+def plume_sun(ctx):
+    volume = lg.Volume.open(scenes.DATA / "plume_f050.vdb", context=ctx)
+    lights = [lg.DistantLight(direction=(0.8, 0.3, -0.5), intensity=5.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(10.0,) * 3, absorption=(1.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.3, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def fire_sun(ctx):
+    volume = lg.Volume.open(scenes.DATA / "fire_f040.vdb", emission_grid="flame", context=ctx)
+    lights = [lg.DistantLight(direction=(-0.6, 0.5, -0.6), intensity=5.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(15.0,) * 3, absorption=(1.0,) * 3, emission_scale=0.0, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+@dataclass
+class Case:
+    name: str
+    size: tuple
+    build: Callable
+    reference_spp: int
+    held_out: bool
+
+
+def cases(scale: float) -> Dict[str, Case]:
+    def size(w, h):
+        return max(8, round(w * scale)), max(8, round(h * scale))
+
+    study = scenes.studies()
+    return {c.name: c for c in [
+        Case("cloud", size(320, 180), study["cloud"].build, 1024, False),
+        Case("plume", size(216, 288), study["plume"].build, 512, False),
+        Case("fire", size(216, 288), study["fire"].build, 512, False),
+        Case("thick", size(320, 180), thick, 1024, False),
+        Case("cloud7", size(320, 180), cloud7, 1024, True),
+        Case("plume_sun", size(216, 288), plume_sun, 512, True),
+        Case("fire_sun", size(216, 288), fire_sun, 512, True),
+        Case("thick999", size(320, 180), lambda ctx: thick(ctx, 0.999), 1024, True),
+    ]}
+
+
+def parse_sets(items: List[str]) -> Dict[str, object]:
+    out = {}
+    for item in items:
+        name, value = item.split("=", 1)
+        try:
+            out[name] = int(value)
+        except ValueError:
+            try:
+                out[name] = float(value)
+            except ValueError:
+                out[name] = value
+    return out
+
+
+def evaluate(ctx, case: Case, cache: Path, iterations: int, samples: int, settings: Dict[str, object]) -> dict:
+    scene, camera = case.build(ctx)
+    study = scenes.Study(case.name, case.size, case.build, case.reference_spp)
+    full = scenes.reference(study, scene, camera, case.reference_spp, -1, cache)
+    single = scenes.reference(study, scene, camera, case.reference_spp // 2, 2, cache)
+    ms_ref = {"mean": full["mean"] - single["mean"], "variance": full["variance"] + single["variance"]}
+    w, h = case.size
+    graph_keys = {k: v for k, v in settings.items() if k in lg.parameters("graph")}
+    msg_keys = {k: v for k, v in settings.items() if k in lg.parameters("msg")}
+    shading_keys = {k: v for k, v in settings.items() if k in lg.parameters("shading")}
+    if shading_keys:
+        scene = lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, **shading_keys})
+    start = time.perf_counter()
+    graph = lg.Graph(scene, iterations=iterations, context=ctx, **graph_keys)
+    graph_seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    msg = lg.Msg.bake(graph, context=ctx, **msg_keys)
+    bake_seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg, samples=samples,
+                       context=ctx)
+    render_seconds = time.perf_counter() - start
+    alpha = images["beauty"][..., 3]
+    mask = np.broadcast_to((alpha > 0.01)[..., None], full["mean"].shape)
+    ms = images["multiple"]
+    beauty = images["beauty"][..., :3]
+    quality = {f: msg.quality(f) for f in ("probes", "estimated_error", "energy_error", "graph_ratio",
+                                           "graph_error", "ms_to_single", "skipped", "seconds")}
+    return {"scene": case.name, "held_out": case.held_out, "size": [w, h],
+            "ms_fraction": float(ms_ref["mean"].mean() / full["mean"].mean()),
+            "ms_energy_ratio": float(ms.mean() / ms_ref["mean"].mean()),
+            "ms_error_inside": scenes.error(ms, ms_ref, mask),
+            "full_error_inside": scenes.error(beauty, full, mask),
+            "ss_energy_ratio": float(images["single"].mean() / single["mean"].mean()),
+            "graph_seconds": graph_seconds, "bake_seconds": bake_seconds, "render_seconds": render_seconds,
+            "quality": quality, "reference_noise_inside": scenes.noise_floor(full, mask)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenes", nargs="+", default=list(cases(1.0)))
+    parser.add_argument("--scale", type=float, default=0.5, help="image size relative to the study's")
+    parser.add_argument("--iterations", type=int, default=25)
+    parser.add_argument("--samples", type=int, default=4)
+    parser.add_argument("--set", nargs="*", default=[], help="graph/msg parameters name=value")
+    parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
+    args = parser.parse_args()
+    ctx = lg.Context()
+    settings = parse_sets(args.set)
+    all_cases = cases(args.scale)
+    results = []
+    print(f"{'scene':10s} {'set':8s} {'MS share':>8s} {'MS energy':>9s} {'MS err in':>9s} {'full err in':>11s} "
+          f"{'SS energy':>9s} {'est. err':>8s} {'graph x':>7s} {'graph+bake s':>12s} {'render s':>8s}")
+    for name in args.scenes:
+        r = evaluate(ctx, all_cases[name], args.out / "cache", args.iterations, args.samples, settings)
+        results.append(r)
+        q = r["quality"]
+        print(f"{name:10s} {'held-out' if r['held_out'] else 'study':8s} {r['ms_fraction']:8.2f} "
+              f"{r['ms_energy_ratio']:9.3f} {r['ms_error_inside']:9.3f} {r['full_error_inside']:11.3f} "
+              f"{r['ss_energy_ratio']:9.3f} {q['estimated_error']:8.3f} {q['graph_ratio']:7.2f} "
+              f"{r['graph_seconds'] + r['bake_seconds']:12.2f} {r['render_seconds']:8.2f}", flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "held_out.json").write_text(json.dumps({"settings": settings, "results": results}, indent=1))
+
+
+if __name__ == "__main__":
+    main()

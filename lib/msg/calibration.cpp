@@ -1,0 +1,400 @@
+// Path-traced probes and the MSG correction they fit (see calibration.h).
+//
+// A probe at x estimates the fluence φ_ms(x) of light that has scattered at least once before
+// reaching x: from x a uniform direction, a free flight through the medium to a collision y
+// (pdf σ_t T), next-event estimation of the direct fluence φ_d(y) there, and so on. With
+// isotropic scattering every collision k adds β_k (α φ_d(y_k) + 4π j(y_k)/σ_t(y_k)) and then
+// β_{k+1} = α β_k: exactly what the renderer's MS term weights by α/(4π) at x.
+#include "msg/calibration.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <openvdb/tree/LeafManager.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/params.h"
+#include "core/rng.h"
+#include "graph/point_grid.h"
+#include "msg/msg_grid.h"
+#include "volume/active_region.h"
+#include "volume/march.h"
+
+namespace lg {
+
+CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool escapeEnergy) {
+    CalibrationSettings s;
+    const std::string mode = p.getString("calibration");
+    if (mode != "auto" && mode != "probes" && mode != "off")
+        fail(Status::InvalidArgument, "parameter 'calibration' is '" + mode + "': use 'auto', 'probes' or 'off'");
+    s.enabled = mode == "probes" || (mode == "auto" && escapeEnergy);
+    s.probes = int(p.getInt("probes"));
+    s.kernelProbes = int(p.getInt("probe_kernel"));
+    s.step = p.getFloat("probe_step");
+    const std::string weighting = p.getString("probe_weighting");
+    if (weighting != "visible" && weighting != "mass")
+        fail(Status::InvalidArgument, "parameter 'probe_weighting' is '" + weighting + "': use 'visible' or 'mass'");
+    s.visibleWeighting = weighting == "visible";
+    s.cutoff = float(p.getFloat("cutoff"));
+    s.seed = uint32_t(p.getInt("seed"));
+    return s;
+}
+
+double ProbeSet::msToSingle() const {
+    double ms = 0, single = 0;
+    for (size_t p = 0; p < positions.size(); ++p) {
+        ms += 0.5 * double(first[p].luminance() + second[p].luminance());
+        single += double(direct[p].luminance());
+    }
+    return single > 0 ? ms / single : (ms > 0 ? HUGE_VAL : 0.0);
+}
+
+namespace {
+
+constexpr uint64_t kProbeSalt = 0x70726f6265ULL;  // "probe"
+
+Vec3 uniformDirection(RandomStream& rng) {
+    const double z = 1 - 2 * double(rng.uniform()), phi = 2 * kPi * double(rng.uniform());
+    const double s = std::sqrt(std::max(0.0, 1 - z * z));
+    return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+// Largest raw value of the grid's active voxels and tiles.
+float maxActiveValue(const openvdb::FloatGrid& grid) {
+    float m = 0;
+    for (auto it = grid.cbeginValueOn(); it; ++it) m = std::max(m, *it);
+    return m;
+}
+
+// Random walks through one scene's medium. One instance per thread.
+class ProbeTracer {
+public:
+    ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
+        : scene_(scene), shading_(scene.shading), settings_(settings), region_(region),
+          grid_(*scene.volume->grids().density), map_(grid_), spans_(scene.volume->grids().densitySpans.get()),
+          density_(grid_), medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
+          shadows_(*scene.volume, medium_, settings.step * scene.volume->voxelSize(),
+                   minPositiveComponent(shading_.extinction), settings.cutoff),
+          step_(settings.step * scene.volume->voxelSize()), densityMax_(medium_(densityMax)) {
+        const Rgb& s = shading_.extinction;
+        sigmaMean_ = s.mean();
+        grey_ = s.r == s.g && s.g == s.b;
+        if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
+    }
+
+    // A position drawn in proportion to the medium's density (rejection from uniform draws in
+    // the active voxels); false when none was accepted within the attempts.
+    bool drawPosition(RandomStream& rng, Vec3& out) {
+        if (densityMax_ <= 0) return false;
+        for (int attempt = 0; attempt < 4096; ++attempt) {
+            const openvdb::Vec3d index = region_.draw(rng);
+            const float rho = medium_(density_.sample(index));
+            if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
+            if (settings_.visibleWeighting) {
+                // Kept with the transmittance towards a uniform direction: in proportion to density
+                // times the mean transmittance to outside, how likely a camera anywhere sees it.
+                const Vec3 towards = uniformDirection(rng);
+                const auto escape = shadows_.march(index, map_.direction(towards), kFarDistance, rng);
+                if (rng.uniform() >= ShadowMarcher::transmittance(escape, shading_.extinction).mean()) continue;
+            }
+            const openvdb::Vec3d w = grid_.indexToWorld(index);
+            out = {w.x(), w.y(), w.z()};
+            return true;
+        }
+        return false;
+    }
+
+    // Σ_lights mean(value · T): the fluence of unscattered light at p.
+    Rgb directFluence(const Vec3& p, RandomStream& rng) {
+        const openvdb::Vec3d index = map_.position(p);
+        Rgb sum;
+        for (const auto& light : scene_.lights) {
+            const int samples = light->samples();
+            Rgb lightSum;
+            for (int s = 0; s < samples; ++s) {
+                const float u1 = rng.uniform(), u2 = rng.uniform();
+                const LightSample ls = light->sample(p, u1, u2);
+                if (ls.value.isBlack()) continue;
+                const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
+                lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+            }
+            sum += lightSum * (1.0f / float(samples));
+        }
+        return sum;
+    }
+
+    // One estimate of the multiply scattered fluence at x.
+    Rgb walk(const Vec3& x, RandomStream& rng) {
+        Rgb beta(1.0f), sum;
+        Vec3 p = x;
+        for (int bounce = 0; bounce < settings_.maxBounces; ++bounce) {
+            const Vec3 dir = uniformDirection(rng);
+            const double target = -std::log(1.0 - double(rng.uniform())) / sigmaMean_;  // density depth
+            double t;
+            float rho;
+            if (!freeFlight(map_.position(p), map_.direction(dir), target, rng, t, rho)) break;
+            p = p + dir * t;
+            if (!grey_)  // sampled with the mean extinction: weight σ_c T_c / (σ̄ T̄)
+                for (int c = 0; c < 3; ++c)
+                    beta[c] *= shading_.extinction[c] / sigmaMean_ *
+                               float(std::exp(-(double(shading_.extinction[c]) - sigmaMean_) * target));
+            sum += beta * (shading_.albedo * directFluence(p, rng) + emitted(p, rho));
+            beta = beta * shading_.albedo;
+            const float survive = std::min(1.0f, beta.maxComponent());  // roulette on the throughput
+            if (!(survive > 0) || rng.uniform() >= survive) break;
+            beta = beta * (1.0f / survive);
+        }
+        return sum;
+    }
+
+private:
+    // Marches from `index` along `indexPerWorld` until the density depth reaches `target`;
+    // returns the world distance t of that collision and the density there, or false when the
+    // ray leaves the medium first. Density is taken constant over each jittered step.
+    bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, RandomStream& rng,
+                    double& t, float& rho) {
+        if (!spans_.start(index, indexPerWorld, map_.worldPerIndex, 0, kFarDistance)) return false;
+        const double offset = rng.uniform() * step_;
+        double depth = 0, t0, t1;
+        while (spans_.next(t0, t1)) {
+            const double k = std::ceil((t0 - offset) / step_);
+            for (double s = offset + std::max(k, 0.0) * step_; s <= t1; s += step_) {
+                const float r = medium_(density_.sample(index + indexPerWorld * s));
+                if (r <= 0) continue;
+                const double segment = double(r) * step_;
+                if (depth + segment >= target) {
+                    t = std::max(0.0, s - 0.5 * step_ + (target - depth) / double(r));
+                    rho = r;
+                    return true;
+                }
+                depth += segment;
+            }
+        }
+        return false;
+    }
+
+    // 4π j/σ_t: the fluence estimate of emission met at a collision (see VertexLighter::emitted).
+    Rgb emitted(const Vec3& p, float rho) const {
+        if (!emission_) return Rgb();
+        const auto& grids = scene_.volume->grids();
+        const openvdb::Vec3d e = grids.emissionSharesIndexSpace ? map_.position(p)
+                                                                : grids.emission->transform().worldToIndex(toVdb(p));
+        const Rgb j = shading_.emission(emission_->sample(e));
+        if (shading_.emissionIsRadiance) return j * float(4 * kPi);
+        Rgb out;
+        for (int c = 0; c < 3; ++c) {
+            const float sigma = shading_.extinction[c] * rho;
+            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
+        }
+        return out;
+    }
+
+    const Scene& scene_;
+    const Shading& shading_;
+    const CalibrationSettings& settings_;
+    const ActiveRegion& region_;
+    const openvdb::FloatGrid& grid_;
+    IndexMap map_;
+    SpanWalker spans_;
+    GridSampler density_;
+    DensityMapping medium_;
+    ShadowMarcher shadows_;
+    std::unique_ptr<GridSampler> emission_;
+    double step_;
+    float densityMax_;
+    double sigmaMean_ = 0;
+    bool grey_ = true;
+};
+
+// Gaussian kernel sums of the probes' fluence and of the graph's estimate around a point.
+struct KernelSums {
+    Rgb fluence, graph;
+};
+
+class CorrectionField {
+public:
+    CorrectionField(const std::vector<Vec3>& positions, const std::vector<Rgb>& fluence, const std::vector<Rgb>& graph,
+                    double radius, double priorProbes)
+        : positions_(positions), fluence_(fluence), graph_(graph), radius_(radius), near_(bounds(positions, 0),
+                                                                                           bounds(positions, 1), radius) {
+        twoSigma2_ = -radius * radius / std::log(0.1);  // weight 0.1 at the radius, as the MSG kernel
+        for (size_t p = 0; p < positions.size(); ++p) near_.insert(positions[p], int32_t(p));
+        Rgb sumFluence, sumGraph;
+        for (size_t p = 0; p < positions.size(); ++p) {
+            sumFluence += fluence[p];
+            sumGraph += graph[p];
+        }
+        const float n = float(positions.size());
+        for (int c = 0; c < 3; ++c) {
+            globalRatio_[c] = sumGraph[c] > 0 ? sumFluence[c] / sumGraph[c] : 1.0f;
+            priorGraph_[c] = float(priorProbes) * sumGraph[c] / n;
+        }
+    }
+
+    KernelSums sums(const Vec3& x) const {
+        KernelSums s;
+        const double r2 = radius_ * radius_;
+        near_.near(x, radius_, [&](int32_t p) {
+            const Vec3 d = positions_[size_t(p)] - x;
+            const double d2 = dot(d, d);
+            if (!(d2 < r2)) return;
+            const float w = float(std::exp(-d2 / twoSigma2_));
+            s.fluence += fluence_[size_t(p)] * w;
+            s.graph += graph_[size_t(p)] * w;
+        });
+        return s;
+    }
+
+    // The local ratio, shrunk towards the global one where few probes are near.
+    Rgb correction(const KernelSums& s) const {
+        Rgb c;
+        for (int k = 0; k < 3; ++k) {
+            const float prior = priorGraph_[k];
+            const float den = s.graph[k] + prior;
+            c[k] = den > 0 ? (s.fluence[k] + globalRatio_[k] * prior) / den : globalRatio_[k];
+        }
+        return c;
+    }
+    Rgb globalRatio() const { return globalRatio_; }
+
+private:
+    static Vec3 bounds(const std::vector<Vec3>& points, int which) {
+        Vec3 b = points.empty() ? Vec3() : points[0];
+        for (const Vec3& p : points)
+            for (int a = 0; a < 3; ++a) b[a] = which == 0 ? std::min(b[a], p[a]) : std::max(b[a], p[a]);
+        return b;
+    }
+
+    const std::vector<Vec3>& positions_;
+    const std::vector<Rgb>& fluence_;
+    const std::vector<Rgb>& graph_;
+    double radius_, twoSigma2_ = 1;
+    PointGrid near_;
+    Rgb globalRatio_, priorGraph_;
+};
+
+// Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
+double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
+    if (n == 0 || !(sumReference > 0)) return 0;
+    return std::sqrt(std::max(sumSquares - sumNoise, 0.0) / double(n)) / (sumReference / double(n));
+}
+
+}  // namespace
+
+ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings) {
+    const auto start = std::chrono::steady_clock::now();
+    ProbeSet out;
+    const auto& density = *lights.volume->grids().density;
+    const ActiveRegion region(density);
+    const int n = settings.probes;
+    if (region.empty() || n <= 0 || (lights.lights.empty() && !lights.emits())) return out;
+    const float densityMax = maxActiveValue(density);
+    const size_t count = static_cast<size_t>(n);
+    std::vector<Vec3> positions(count);
+    std::vector<Rgb> first(count), second(count), direct(count);
+    std::vector<char> found(count, 0);
+    Progress progress(context, "calibrate", uint64_t(n));
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& range) {
+            ProbeTracer tracer(lights, settings, region, densityMax);
+            for (int p = range.begin(); p != range.end(); ++p) {
+                if (!progress.advance(1)) return;
+                RandomStream rng(hashKey(settings.seed, kProbeSalt, uint64_t(p)));
+                if (!tracer.drawPosition(rng, positions[size_t(p)])) continue;
+                found[size_t(p)] = 1;
+                RandomStream a = rng.split(1), b = rng.split(2), d = rng.split(3);
+                first[size_t(p)] = tracer.walk(positions[size_t(p)], a);
+                second[size_t(p)] = tracer.walk(positions[size_t(p)], b);
+                direct[size_t(p)] = tracer.directFluence(positions[size_t(p)], d);
+            }
+        });
+    });
+    progress.throwIfCancelled();
+    for (size_t p = 0; p < count; ++p) {
+        if (!found[p]) continue;
+        out.positions.push_back(positions[p]);
+        out.first.push_back(first[p]);
+        out.second.push_back(second[p]);
+        out.direct.push_back(direct[p]);
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,
+                               const CalibrationSettings& settings) {
+    const auto start = std::chrono::steady_clock::now();
+    CalibrationReport report;
+    const size_t n = probes.positions.size();
+    if (n == 0) return report;
+
+    // What the renderer reads at each probe: the raw MSG under the density mask.
+    const Shading& shading = lights.shading;
+    const auto& densityGrid = *lights.volume->grids().density;
+    std::vector<Rgb> fluence(n), graph(n), noise(n);
+    {
+        const auto accessor = grid.grid->getConstAccessor();
+        const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
+        GridSampler density(densityGrid);
+        for (size_t p = 0; p < n; ++p) {
+            const openvdb::Vec3d w = toVdb(probes.positions[p]);
+            const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, w * inverseVoxel);
+            const float rho = shading.primaryDensity(density.sample(densityGrid.worldToIndex(w)));
+            const float mask =
+                shading.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), shading.scatterMaskPower) : 1.0f;
+            graph[p] = Rgb(m.x(), m.y(), m.z()) * mask;
+            fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
+            const Rgb d = probes.first[p] - probes.second[p];
+            noise[p] = d * d * 0.25f;  // variance of the mean of the two walks
+        }
+    }
+
+    // Kernel radius: a ball that holds kernelProbes of the probes on average over the active region.
+    const double voxel = lights.volume->voxelSize();
+    const double activeVolume = double(lights.volume->activeVoxels()) * voxel * voxel * voxel;
+    const double ball = activeVolume * double(settings.kernelProbes) / double(n);
+    const double radius = std::max(std::cbrt(3 * ball / (4 * kPi)), grid.grid->voxelSize().x());
+    const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
+
+    // Self-assessment: leave-one-out residuals at the probes (luminance), net of their own noise.
+    double sumFluence = 0, sumNoise = 0, sumGraphSq = 0, sumFittedSq = 0, sumDirect = 0;
+    const Rgb global = field.globalRatio();
+    for (size_t p = 0; p < n; ++p) {
+        KernelSums s = field.sums(probes.positions[p]);
+        s.fluence = s.fluence - fluence[p];  // the probe's own weight is 1
+        s.graph = s.graph - graph[p];
+        const double phi = fluence[p].luminance();
+        const double scaled = (global * graph[p]).luminance(), fitted = (field.correction(s) * graph[p]).luminance();
+        sumFluence += phi;
+        sumNoise += noise[p].luminance();
+        sumGraphSq += (phi - scaled) * (phi - scaled);
+        sumFittedSq += (phi - fitted) * (phi - fitted);
+        sumDirect += probes.direct[p].luminance();
+    }
+    report.probes = int(n);
+    report.graphRatio = global;
+    report.graphError = netRelativeRms(sumGraphSq, sumNoise, sumFluence, n);
+    report.estimatedError = netRelativeRms(sumFittedSq, sumNoise, sumFluence, n);
+    report.energyError = sumFluence > 0 ? std::sqrt(sumNoise) / sumFluence : 0;
+    report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
+
+    // Apply: every active MSG voxel times the correction at its centre.
+    openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid.grid->tree());
+    const double h = grid.grid->voxelSize().x();
+    context.run([&] {
+        leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
+            for (auto v = leaf.beginValueOn(); v; ++v) {
+                const openvdb::Coord c = v.getCoord();
+                const Rgb k = field.correction(field.sums(Vec3(c.x() * h, c.y() * h, c.z() * h)));
+                const openvdb::Vec3s m = *v;
+                v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
+            }
+        });
+    });
+    report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+}
+
+}  // namespace lg

@@ -1,0 +1,66 @@
+// Self-calibration of a baked MSG by path-traced probes: unbiased estimates of the multiply
+// scattered fluence at points drawn in proportion to the medium's density (random walks with
+// next-event estimation), compared with what the MSG lookup gives there, and a smooth
+// per-channel correction field fitted to the ratio and applied to every MSG voxel. The probes
+// also measure how good the corrected estimate is, which the MSG reports as its own quality.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/context.h"
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace lg {
+
+class ParamReader;
+struct MsgGrid;
+
+struct CalibrationSettings {
+    bool enabled = true;
+    int probes = 8192;         // probe positions; each is estimated by two independent walks
+    int kernelProbes = 128;    // probes under the correction kernel, on average
+    double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
+    double step = 1;           // free-flight and shadow-ray step, in density voxels
+    bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
+    int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
+    float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
+    uint32_t seed = 0;
+
+    // "auto" decides by the energy model: probes for escape, none for conserve (the original's).
+    static CalibrationSettings fromParams(const ParamReader& params, bool escapeEnergy);
+};
+
+// What the probes measured. Energies are over the probes, i.e. weighted by the medium's mass.
+struct CalibrationReport {
+    int probes = 0;             // 0: not calibrated
+    Rgb graphRatio{1.0f};       // MS fluence of the probes / the graph's estimate there, before correction
+    double energyError = 0;     // relative standard error of the corrected MS energy (probe noise)
+    double estimatedError = 0;  // relative RMS error of the corrected MS at the probes, net of their noise
+    double graphError = 0;      // the same for the uncorrected estimate scaled by graphRatio
+    double msToSingle = 0;      // MS fluence / single-scattering (direct) fluence at the probes
+    double seconds = 0;         // wall clock of probes and correction
+};
+
+// The probes of one bake: positions and two independent estimates of the multiply scattered
+// fluence at each (per channel), and the direct (single-scattering) fluence there.
+struct ProbeSet {
+    std::vector<Vec3> positions;
+    std::vector<Rgb> first, second;  // two walks per probe: their difference measures the noise
+    std::vector<Rgb> direct;
+    double seconds = 0;
+    // Multiply over singly scattered fluence over all probes (luminance); 0 without probes.
+    double msToSingle() const;
+};
+
+// Traces the probes through `lights` (the scene the MSG is baked for). Deterministic: each
+// probe draws from its own stream keyed by (seed, probe). Throws Cancelled.
+ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings);
+
+// Fits the correction of `grid` (the scene's raw MSG) to the probes and multiplies every voxel
+// of `grid` by it.
+CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,
+                               const CalibrationSettings& settings);
+
+}  // namespace lg
