@@ -153,7 +153,7 @@ def main() -> None:
     all_cases = cases(args.scale)
     results = []
     print(f"{'scene':10s} {'set':8s} {'MS share':>8s} {'MS energy':>9s} {'MS err in':>9s} {'full err in':>11s} "
-          f"{'SS energy':>9s} {'est. err':>8s} {'graph x':>7s} {'graph+bake s':>12s} {'render s':>8s}")
+          f"{'SS energy':>9s} {'est. err':>8s} {'graph x':>7s} {'graph+bake s':>12s} {'render s':>8s} {'probes s':>8s}")
     for name in args.scenes:
         r = evaluate(ctx, all_cases[name], args.out / "cache", args.iterations, args.samples, settings)
         results.append(r)
@@ -161,7 +161,7 @@ def main() -> None:
         print(f"{name:10s} {'held-out' if r['held_out'] else 'study':8s} {r['ms_fraction']:8.2f} "
               f"{r['ms_energy_ratio']:9.3f} {r['ms_error_inside']:9.3f} {r['full_error_inside']:11.3f} "
               f"{r['ss_energy_ratio']:9.3f} {q['estimated_error']:8.3f} {q['graph_ratio']:7.2f} "
-              f"{r['graph_seconds'] + r['bake_seconds']:12.2f} {r['render_seconds']:8.2f}", flush=True)
+              f"{r['graph_seconds'] + r['bake_seconds']:12.2f} {r['render_seconds']:8.2f} {q['seconds']:8.2f}", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "held_out.json").write_text(json.dumps({"settings": settings, "results": results}, indent=1))
 

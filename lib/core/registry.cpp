@@ -145,6 +145,9 @@ std::vector<ParamSpec> buildRegistry() {
         stringParam("msg", "probe_weighting", "visible",
                     "Where probes go: 'visible' — in proportion to density times the mean transmittance "
                     "to outside (what any camera sees), 'mass' — in proportion to density."),
+        intParam("msg", "probe_density_knots", 8, 0, 64,
+                 "Knots of the lookup's density response the probes fit (log-density, from the 2% to the "
+                 "98% quantile of the probes' densities); 0 fits none."),
         floatParam("msg", "probe_step", 1.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
         floatParam("msg", "skip_below", 0.01, 0, 1, false,

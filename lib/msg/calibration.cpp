@@ -37,6 +37,7 @@ CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool e
     if (weighting != "visible" && weighting != "mass")
         fail(Status::InvalidArgument, "parameter 'probe_weighting' is '" + weighting + "': use 'visible' or 'mass'");
     s.visibleWeighting = weighting == "visible";
+    s.densityKnots = int(p.getInt("probe_density_knots"));
     s.cutoff = float(p.getFloat("cutoff"));
     s.seed = uint32_t(p.getInt("seed"));
     return s;
@@ -257,7 +258,6 @@ public:
         }
         return c;
     }
-    Rgb globalRatio() const { return globalRatio_; }
 
 private:
     static Vec3 bounds(const std::vector<Vec3>& points, int which) {
@@ -274,6 +274,57 @@ private:
     PointGrid near_;
     Rgb globalRatio_, priorGraph_;
 };
+
+// Knots evenly spaced in log density between the 2% and 98% quantiles of the probes' densities,
+// all with factor 1; none when the probes see (nearly) one density.
+DensityResponse initialResponse(const std::vector<float>& rho, int knots) {
+    DensityResponse r;
+    if (knots < 2 || rho.size() < 64) return r;
+    std::vector<float> logs;
+    for (float v : rho)
+        if (v > 0) logs.push_back(std::log(v));
+    if (logs.size() < 64) return r;
+    std::sort(logs.begin(), logs.end());
+    const float lo = logs[logs.size() / 50], hi = logs[logs.size() - 1 - logs.size() / 50];
+    if (!(hi - lo > 1e-3f)) return r;
+    for (int k = 0; k < knots; ++k) {
+        r.logDensity.push_back(lo + (hi - lo) * float(k) / float(knots - 1));
+        r.factor.push_back(1.0f);
+    }
+    return r;
+}
+
+// One multiplicative update of the response's factors: at each knot, the probes' fluence over
+// what the current fit predicts, both under the knot's hat function, shrunk towards no change by
+// `prior` probes' worth; then rescaled so that the lookup keeps its mean over the probes.
+void refitResponse(DensityResponse& r, const std::vector<float>& rho, const std::vector<Rgb>& fluence,
+                   const std::vector<float>& predicted, const std::vector<Rgb>& base, double prior) {
+    const size_t knots = r.factor.size();
+    std::vector<double> measured(knots, 0.0), fitted(knots, 0.0);
+    double meanPredicted = 0;
+    for (size_t p = 0; p < rho.size(); ++p) {
+        meanPredicted += predicted[p];
+        const float x = std::log(std::max(rho[p], 1e-30f));
+        const float step = r.logDensity[1] - r.logDensity[0];
+        const float u = std::clamp((x - r.logDensity[0]) / step, 0.0f, float(knots - 1));
+        const size_t k = std::min(size_t(u), knots - 2);
+        const double t = double(u) - double(k);
+        measured[k] += (1 - t) * fluence[p].luminance();
+        measured[k + 1] += t * fluence[p].luminance();
+        fitted[k] += (1 - t) * predicted[p];
+        fitted[k + 1] += t * predicted[p];
+    }
+    meanPredicted /= double(rho.size());
+    for (size_t k = 0; k < knots; ++k)
+        r.factor[k] *= float((measured[k] + prior * meanPredicted) / (fitted[k] + prior * meanPredicted));
+    double before = 0, after = 0;
+    for (size_t p = 0; p < rho.size(); ++p) {
+        before += base[p].luminance();
+        after += base[p].luminance() * r(rho[p]);
+    }
+    if (after > 0)
+        for (float& f : r.factor) f *= float(before / after);
+}
 
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
@@ -333,7 +384,8 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     // What the renderer reads at each probe: the raw MSG under the density mask.
     const Shading& shading = lights.shading;
     const auto& densityGrid = *lights.volume->grids().density;
-    std::vector<Rgb> fluence(n), graph(n), noise(n);
+    std::vector<Rgb> fluence(n), base(n), graph(n), noise(n);
+    std::vector<float> rho(n);
     {
         const auto accessor = grid.grid->getConstAccessor();
         const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
@@ -341,10 +393,11 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         for (size_t p = 0; p < n; ++p) {
             const openvdb::Vec3d w = toVdb(probes.positions[p]);
             const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, w * inverseVoxel);
-            const float rho = shading.primaryDensity(density.sample(densityGrid.worldToIndex(w)));
-            const float mask =
-                shading.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), shading.scatterMaskPower) : 1.0f;
-            graph[p] = Rgb(m.x(), m.y(), m.z()) * mask;
+            rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(w)));
+            const float mask = shading.scatterMaskPower > 0
+                                   ? std::pow(std::clamp(rho[p], 0.0f, 1.0f), shading.scatterMaskPower)
+                                   : 1.0f;
+            base[p] = Rgb(m.x(), m.y(), m.z()) * mask;
             fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
             const Rgb d = probes.first[p] - probes.second[p];
             noise[p] = d * d * 0.25f;  // variance of the mean of the two walks
@@ -356,17 +409,39 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const double activeVolume = double(lights.volume->activeVoxels()) * voxel * voxel * voxel;
     const double ball = activeVolume * double(settings.kernelProbes) / double(n);
     const double radius = std::max(std::cbrt(3 * ball / (4 * kPi)), grid.grid->voxelSize().x());
+
+    // The field in space and the response in density, fitted in turn: each absorbs what the
+    // other leaves of the ratio between the probes and the lookup.
+    DensityResponse response = initialResponse(rho, settings.densityKnots);
+    const int rounds = response.empty() ? 0 : 3;
+    for (int round = 0; round < rounds; ++round) {
+        for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
+        const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
+        std::vector<float> predicted(n);
+        for (size_t p = 0; p < n; ++p)
+            predicted[p] = (field.correction(field.sums(probes.positions[p])) * graph[p]).luminance();
+        refitResponse(response, rho, fluence, predicted, base, settings.priorProbes);
+    }
+    for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
     const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
+    report.response = response;
 
     // Self-assessment: leave-one-out residuals at the probes (luminance), net of their own noise.
     double sumFluence = 0, sumNoise = 0, sumGraphSq = 0, sumFittedSq = 0, sumDirect = 0;
-    const Rgb global = field.globalRatio();
+    Rgb sumRawFluence, sumBase;  // the uncorrected graph estimate's ratio
+    for (size_t p = 0; p < n; ++p) {
+        sumRawFluence += fluence[p];
+        sumBase += base[p];
+    }
+    Rgb global(1.0f);
+    for (int c = 0; c < 3; ++c)
+        if (sumBase[c] > 0) global[c] = sumRawFluence[c] / sumBase[c];
     for (size_t p = 0; p < n; ++p) {
         KernelSums s = field.sums(probes.positions[p]);
         s.fluence = s.fluence - fluence[p];  // the probe's own weight is 1
         s.graph = s.graph - graph[p];
         const double phi = fluence[p].luminance();
-        const double scaled = (global * graph[p]).luminance(), fitted = (field.correction(s) * graph[p]).luminance();
+        const double scaled = (global * base[p]).luminance(), fitted = (field.correction(s) * graph[p]).luminance();
         sumFluence += phi;
         sumNoise += noise[p].luminance();
         sumGraphSq += (phi - scaled) * (phi - scaled);

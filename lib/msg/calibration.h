@@ -5,6 +5,8 @@
 // also measure how good the corrected estimate is, which the MSG reports as its own quality.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -17,12 +19,33 @@ namespace lg {
 class ParamReader;
 struct MsgGrid;
 
+// A factor of the MSG lookup as a function of the full-resolution density: piecewise linear in
+// log density between knots, constant beyond them; empty means 1. It carries what the coarse
+// grid cannot hold (lower multiple scattering in thin wisps and at silhouettes than in the cores
+// the grid's value comes from) and is fitted by the probes.
+struct DensityResponse {
+    std::vector<float> logDensity, factor;  // increasing knots and the factor at each
+
+    bool empty() const { return logDensity.empty(); }
+    float operator()(float rho) const {
+        if (logDensity.empty()) return 1.0f;
+        const float x = std::log(std::max(rho, 1e-30f));
+        if (x <= logDensity.front()) return factor.front();
+        if (x >= logDensity.back()) return factor.back();
+        size_t k = 1;
+        while (x > logDensity[k]) ++k;
+        const float t = (x - logDensity[k - 1]) / (logDensity[k] - logDensity[k - 1]);
+        return factor[k - 1] + (factor[k] - factor[k - 1]) * t;
+    }
+};
+
 struct CalibrationSettings {
     bool enabled = true;
     int probes = 8192;         // probe positions; each is estimated by two independent walks
     int kernelProbes = 128;    // probes under the correction kernel, on average
     double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
     double step = 1;           // free-flight and shadow-ray step, in density voxels
+    int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
     bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
     float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
@@ -41,6 +64,7 @@ struct CalibrationReport {
     double graphError = 0;      // the same for the uncorrected estimate scaled by graphRatio
     double msToSingle = 0;      // MS fluence / single-scattering (direct) fluence at the probes
     double seconds = 0;         // wall clock of probes and correction
+    DensityResponse response;   // the lookup's density factor fitted with the grid's correction
 };
 
 // The probes of one bake: positions and two independent estimates of the multiply scattered
@@ -58,8 +82,8 @@ struct ProbeSet {
 // probe draws from its own stream keyed by (seed, probe). Throws Cancelled.
 ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings);
 
-// Fits the correction of `grid` (the scene's raw MSG) to the probes and multiplies every voxel
-// of `grid` by it.
+// Fits the correction of `grid` (the scene's raw MSG) to the probes — a smooth field in space,
+// which multiplies every voxel of `grid`, and a density response for the lookup (in the report).
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,
                                const CalibrationSettings& settings);
 

@@ -22,7 +22,8 @@ public:
     explicit MsgSampler(const Msg& msg)
         : msg_(msg), accessor_(msg.grid().grid->getConstAccessor()), inverseVoxel_(1.0 / msg.voxelSize()),
           density_(*msg.scene().volume->grids().density),
-          densityTransform_(msg.scene().volume->grids().density->transform()) {}
+          densityTransform_(msg.scene().volume->grids().density->transform()),
+          response_(msg.calibration.response) {}
 
     // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
     Rgb raw(const openvdb::Vec3d& world) const {
@@ -31,10 +32,12 @@ public:
     }
 
     // The in-scattering source radiance for primary density rho (scaled and clamped): what
-    // lg_render_tile weights by T (1 - e^{-σ_t Δ}).
-    static Rgb radiance(const Shading& s, Rgb raw, float rho) {
+    // lg_render_tile weights by T (1 - e^{-σ_t Δ}). The density mask and the bake's fitted
+    // density response restore the detail the coarse grid cannot hold.
+    Rgb radiance(Rgb raw, float rho) const {
+        const Shading& s = msg_.scene().shading;
         const float mask = s.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), s.scatterMaskPower) : 1.0f;
-        return raw * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale * mask);
+        return raw * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale * mask * response_(rho));
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
@@ -42,7 +45,7 @@ public:
         if (quantity == MsgQuantity::Raw) return m;
         const Shading& s = msg_.scene().shading;
         const float rho = s.primaryDensity(density_.sample(densityTransform_.worldToIndex(world)));
-        const Rgb source = radiance(s, m, rho);
+        const Rgb source = radiance(m, rho);
         if (quantity == MsgQuantity::Radiance) return source;
         return source * s.extinction * rho;  // emission coefficient per world length
     }
@@ -53,6 +56,7 @@ private:
     double inverseVoxel_;
     GridSampler density_;
     const openvdb::math::Transform& densityTransform_;
+    const DensityResponse& response_;
 };
 
 }  // namespace lg

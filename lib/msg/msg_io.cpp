@@ -1,6 +1,9 @@
 // The MSG cache (.vdb with a vec3 grid "ms" and metadata) and PLY debug output of graphs.
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 
 #include "core/error.h"
 #include "lightgraph.h"
@@ -11,6 +14,26 @@
 namespace lg {
 
 namespace {
+
+// Reads "log_density:factor ..." with increasing knots and finite, non-negative factors.
+DensityResponse parseResponse(const std::string& text, const std::string& path) {
+    DensityResponse r;
+    std::istringstream in(text);
+    std::string item;
+    while (in >> item) {
+        const size_t colon = item.find(':');
+        char* end = nullptr;
+        const float x = colon == std::string::npos ? NAN : std::strtof(item.c_str(), &end);
+        const float f = colon == std::string::npos ? NAN : std::strtof(item.c_str() + colon + 1, &end);
+        if (!std::isfinite(x) || !std::isfinite(f) || f < 0 || (!r.logDensity.empty() && !(x > r.logDensity.back())) ||
+            r.factor.size() >= 1024)
+            fail(Status::Format, "grid 'ms' in '" + path + "' has a malformed density response ('" + item + "')");
+        r.logDensity.push_back(x);
+        r.factor.push_back(f);
+    }
+    if (r.factor.size() == 1) fail(Status::Format, "grid 'ms' in '" + path + "' has a density response of one knot");
+    return r;
+}
 
 constexpr const char* kGridName = "ms";
 constexpr const char* kFormatKey = "lightgraph_msg_format";
@@ -40,6 +63,11 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
     grid->insertMeta("lightgraph_graph_error", openvdb::DoubleMetadata(q.graphError));
     grid->insertMeta("lightgraph_ms_to_single", openvdb::DoubleMetadata(q.msToSingle));
     grid->insertMeta("lightgraph_probe_seconds", openvdb::DoubleMetadata(q.seconds));
+    std::ostringstream response;  // "log_density:factor ..." (the lookup's density response)
+    response << std::setprecision(9);
+    for (size_t k = 0; k < q.response.factor.size(); ++k)
+        response << (k ? " " : "") << q.response.logDensity[k] << ':' << q.response.factor[k];
+    grid->insertMeta("lightgraph_density_response", openvdb::StringMetadata(response.str()));
     openvdb::GridPtrVec grids{grid};
     if (withVolume) {
         // One file a host loads as a volume object: its density (and emission) with the ms grid.
@@ -115,6 +143,8 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     number("lightgraph_graph_error", q.graphError);
     number("lightgraph_ms_to_single", q.msToSingle);
     number("lightgraph_probe_seconds", q.seconds);
+    if (const auto m = grid->getMetadata<openvdb::StringMetadata>("lightgraph_density_response"))
+        q.response = parseResponse(m->value(), path);
     return msg;
 }
 

@@ -143,7 +143,7 @@ struct Integrator::State {
                     out.single += T * opacity * singleWeight * incidentLight(world, index, lightRng);
                 if (!j.isBlack()) out.emission += T * (shading.emissionIsRadiance ? opacity : emissionWeight) * j;
                 if (multiple)
-                    out.multiple += T * opacity * MsgSampler::radiance(shading, multiple->raw(toVdb(world)), rho);
+                    out.multiple += T * opacity * multiple->radiance(multiple->raw(toVdb(world)), rho);
                 T = T * stepT;
                 if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
                     if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination
