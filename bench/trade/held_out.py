@@ -28,18 +28,6 @@ import lightgraph as lg
 import scenes
 
 
-def _albedo_coefficients(albedo: float, extinction: float = 1.6):
-    return {"scattering": (albedo * extinction,) * 3, "absorption": ((1 - albedo) * extinction,) * 3}
-
-
-def thick(ctx, albedo=0.99):
-    volume = lg.Volume.procedural("cloud", resolution=128, context=ctx)
-    lights = [lg.DistantLight(direction=(0.6, -0.55, -0.45), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx),
-              lg.EnvironmentLight(color=(0.35, 0.5, 0.8), intensity=0.35, samples=2, context=ctx)]
-    scene = lg.Scene(volume, lights, density_scale=32.0, context=ctx, **_albedo_coefficients(albedo))
-    return scene, lg.Camera(position=(0.0, 0.35, 4.6), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
-
-
 def cloud7(ctx):
     volume = lg.Volume.procedural("cloud", resolution=128, seed=7, context=ctx)
     lights = [lg.DistantLight(direction=(-0.3, -0.8, 0.5), intensity=5.0, context=ctx)]
@@ -79,11 +67,11 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("cloud", size(320, 180), study["cloud"].build, 1024, False),
         Case("plume", size(216, 288), study["plume"].build, 512, False),
         Case("fire", size(216, 288), study["fire"].build, 512, False),
-        Case("thick", size(320, 180), thick, 1024, False),
+        Case("thick", size(320, 180), scenes.thick, 1024, False),
         Case("cloud7", size(320, 180), cloud7, 1024, True),
         Case("plume_sun", size(216, 288), plume_sun, 512, True),
         Case("fire_sun", size(216, 288), fire_sun, 512, True),
-        Case("thick999", size(320, 180), lambda ctx: thick(ctx, 0.999), 1024, True),
+        Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 1024, True),
     ]}
 
 
@@ -111,6 +99,7 @@ def evaluate(ctx, case: Case, cache: Path, iterations: int, samples: int, settin
     graph_keys = {k: v for k, v in settings.items() if k in lg.parameters("graph")}
     msg_keys = {k: v for k, v in settings.items() if k in lg.parameters("msg")}
     shading_keys = {k: v for k, v in settings.items() if k in lg.parameters("shading")}
+    render_keys = {k: v for k, v in settings.items() if k in lg.parameters("render") and k != "samples"}
     if shading_keys:
         scene = lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, **shading_keys})
     start = time.perf_counter()
@@ -121,7 +110,7 @@ def evaluate(ctx, case: Case, cache: Path, iterations: int, samples: int, settin
     bake_seconds = time.perf_counter() - start
     start = time.perf_counter()
     images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg, samples=samples,
-                       context=ctx)
+                       context=ctx, **render_keys)
     render_seconds = time.perf_counter() - start
     alpha = images["beauty"][..., 3]
     mask = np.broadcast_to((alpha > 0.01)[..., None], full["mean"].shape)

@@ -52,13 +52,27 @@ def fire(ctx):
     return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
 
 
+def thick(ctx, albedo: float = 0.99):
+    """The demo cloud made thick: density scale 32 (4x), albedo 0.99 at the default extinction."""
+    volume = lg.Volume.procedural("cloud", resolution=128, context=ctx)
+    lights = [lg.DistantLight(direction=(0.6, -0.55, -0.45), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx),
+              lg.EnvironmentLight(color=(0.35, 0.5, 0.8), intensity=0.35, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, density_scale=32.0, scattering=(albedo * 1.6,) * 3,
+                     absorption=((1 - albedo) * 1.6,) * 3, context=ctx)
+    return scene, lg.Camera(position=(0.0, 0.35, 4.6), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
 def studies(scale: float = 1.0) -> Dict[str, Study]:
+    """The study at `scale` × 320×180 (cloud, thick) and 216×288 (plume, fire): 1.5 gives the
+    480×270 frames of docs/trade.md. Reference spp per scene: Mitsuba's cost per sample grows with
+    the global majorant and the path length (thick: ~6x the cloud's)."""
     def size(w, h):
         return max(8, round(w * scale)), max(8, round(h * scale))
 
-    return {"cloud": Study("cloud", size(320, 180), cloud, 2048),
-            "plume": Study("plume", size(216, 288), plume, 512),
-            "fire": Study("fire", size(216, 288), fire, 1024)}
+    return {"cloud": Study("cloud", size(320, 180), cloud, 1024),
+            "plume": Study("plume", size(216, 288), plume, 256),
+            "fire": Study("fire", size(216, 288), fire, 512),
+            "thick": Study("thick", size(320, 180), thick, 256)}
 
 
 def reference(study: Study, scene, camera, spp: int, max_depth: int, cache: Path) -> Dict[str, np.ndarray]:

@@ -40,10 +40,10 @@ def metrics(image, ref, mask):
             "energy_ratio": float(image.mean() / ref["mean"].mean())}
 
 
-def equal_error_time(mitsuba_runs, target_error):
-    """Seconds Mitsuba needs for `target_error` (log-log interpolation of its runs; beyond the
-    last run, error ∝ time^-1/2)."""
-    points = sorted((r["seconds"], r["full"]["error"]) for r in mitsuba_runs if r["full"]["error"] > 0)
+def equal_error_time(mitsuba_runs, target_error, measure=lambda r: r["full"]["error"]):
+    """Seconds Mitsuba needs for `target_error` by `measure` (log-log interpolation of its runs;
+    beyond the last run, error ∝ time^-1/2)."""
+    points = sorted((r["seconds"], measure(r)) for r in mitsuba_runs if measure(r) > 0)
     if not points:
         return math.nan
     for (t0, e0), (t1, e1) in zip(points, points[1:]):
@@ -81,31 +81,42 @@ def run_scene(ctx, study, args, cache):
         print(f"  mitsuba spp {spp:4d}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
               f"(inside {run['full']['error_inside']:.4f})  FLIP {run['flip']:.4f}", flush=True)
 
+    def ours(graph, graph_seconds, iterations, k, bounces, samples):
+        start = time.perf_counter()
+        msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx)
+        bake_seconds = time.perf_counter() - start
+        start = time.perf_counter()
+        images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
+                           samples=samples, ms_bounces=bounces, context=ctx)
+        render_seconds = time.perf_counter() - start
+        beauty = images["beauty"][..., :3]
+        seconds = graph_seconds + bake_seconds + render_seconds
+        run = {"iterations": iterations, "points_per_kernel": k, "ms_bounces": bounces, "samples": samples,
+               "seconds": seconds, "graph_seconds": graph_seconds, "bake_seconds": bake_seconds,
+               "render_seconds": render_seconds, "full": metrics(beauty, full, mask),
+               "single": metrics(images["single"], single, mask),
+               "multiple": metrics(images["multiple"], ms_ref, mask), "flip": flip(beauty, full["mean"]),
+               "estimated_error": msg.quality("estimated_error"), "probe_seconds": msg.quality("seconds")}
+        run["equal_error_speedup"] = equal_error_time(result["mitsuba"], run["full"]["error"]) / seconds
+        run["equal_error_speedup_inside"] = equal_error_time(
+            result["mitsuba"], run["full"]["error_inside"], lambda r: r["full"]["error_inside"]) / seconds
+        run["equal_flip_speedup"] = equal_error_time(result["mitsuba"], run["flip"], lambda r: r["flip"]) / seconds
+        result["ours"].append(run)
+        print(f"  ours λ {iterations:4d} k {k} b {bounces} spp {samples:3d}: {seconds:7.2f} s  error "
+              f"{run['full']['error']:.4f} (inside {run['full']['error_inside']:.4f}; MS inside "
+              f"{run['multiple']['error_inside']:.4f}, MS energy x{run['multiple']['energy_ratio']:.3f})  FLIP "
+              f"{run['flip']:.4f}  speedup {run['equal_error_speedup']:.2f} (inside "
+              f"{run['equal_error_speedup_inside']:.2f}, FLIP {run['equal_flip_speedup']:.2f})", flush=True)
+
     for iterations in args.iterations:
         start = time.perf_counter()
         graph = lg.Graph(scene, iterations=iterations, context=ctx)
         graph_seconds = time.perf_counter() - start
         for k in args.kernel_points:
-            start = time.perf_counter()
-            msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx)
-            bake_seconds = time.perf_counter() - start
-            start = time.perf_counter()
-            images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
-                               samples=args.samples, context=ctx)
-            render_seconds = time.perf_counter() - start
-            beauty = images["beauty"][..., :3]
-            seconds = graph_seconds + bake_seconds + render_seconds
-            run = {"iterations": iterations, "points_per_kernel": k, "seconds": seconds,
-                   "graph_seconds": graph_seconds, "bake_seconds": bake_seconds, "render_seconds": render_seconds,
-                   "full": metrics(beauty, full, mask), "single": metrics(images["single"], single, mask),
-                   "multiple": metrics(images["multiple"], ms_ref, mask), "flip": flip(beauty, full["mean"])}
-            mitsuba_seconds = equal_error_time(result["mitsuba"], run["full"]["error"])
-            run["equal_error_speedup"] = mitsuba_seconds / seconds
-            result["ours"].append(run)
-            print(f"  ours λ {iterations:4d} k {k}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
-                  f"(inside {run['full']['error_inside']:.4f}; MS {run['multiple']['error']:.4f}, "
-                  f"MS energy x{run['multiple']['energy_ratio']:.3f})  FLIP {run['flip']:.4f}  "
-                  f"speedup {run['equal_error_speedup']:.2f}", flush=True)
+            ours(graph, graph_seconds, iterations, k, 0, args.samples)
+        if iterations == args.bounce_iterations:
+            for bounces, samples in args.bounce_runs:
+                ours(graph, graph_seconds, iterations, args.kernel_points[0], bounces, samples)
     return result
 
 
@@ -123,10 +134,15 @@ def plot(results, path):
         for r in m:
             ax.annotate(str(r["spp"]), (r["seconds"], r["full"]["error"]), fontsize=7, xytext=(3, 3),
                         textcoords="offset points")
-        for k, marker in zip(sorted({r["points_per_kernel"] for r in result["ours"]}), "s^Dv"):
-            runs = [r for r in result["ours"] if r["points_per_kernel"] == k]
+        grid_runs = [r for r in result["ours"] if r.get("ms_bounces", 0) == 0]
+        for k, marker in zip(sorted({r["points_per_kernel"] for r in grid_runs}), "s^Dv"):
+            runs = [r for r in grid_runs if r["points_per_kernel"] == k]
             ax.loglog([r["seconds"] for r in runs], [max(r["full"]["error"], 1e-4) for r in runs], marker + "--",
-                      label=f"LightGraph k={k} (λ {runs[0]['iterations']}…{runs[-1]['iterations']})")
+                      label=f"LightGraph b=0, k={k} (λ {runs[0]['iterations']}…{runs[-1]['iterations']})")
+        for b, marker in zip(sorted({r["ms_bounces"] for r in result["ours"] if r.get("ms_bounces", 0) > 0}), "os"):
+            runs = sorted((r for r in result["ours"] if r.get("ms_bounces", 0) == b), key=lambda r: r["seconds"])
+            ax.loglog([r["seconds"] for r in runs], [max(r["full"]["error"], 1e-4) for r in runs], marker + "-",
+                      label=f"LightGraph b={b}, λ {runs[0]['iterations']} (spp {runs[0]['samples']}…{runs[-1]['samples']})")
         ax.axhline(result["reference_noise"], color="grey", lw=0.8, ls=":", label="reference noise (removed)")
         ax.set_title(f"{result['scene']} {result['size'][0]}×{result['size'][1]}")
         ax.set_xlabel("seconds (2 threads)")
@@ -145,17 +161,24 @@ def table(results, args):
         lines += [f"### {result['scene']} ({result['size'][0]}×{result['size'][1]}, reference {result['ref_spp']} spp "
                   f"in {result['reference_seconds']:.0f} s, its noise {result['reference_noise']:.3f}; multiple "
                   f"scattering is {100 * result['ms_fraction']:.0f}% of the energy)", "",
-                  "| renderer | setting | seconds | error | inside | energy ratio | FLIP | SS error | MS error | MS energy ratio | equal-error speedup |",
-                  "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+                  "| renderer | setting | seconds | error | inside | energy ratio | FLIP | SS error | MS error (inside) | MS energy ratio | bake's estimate | speedup: RMSE (inside) / FLIP |",
+                  "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
         for r in result["mitsuba"]:
             lines.append(f"| Mitsuba | {r['spp']} spp | {r['seconds']:.2f} | {r['full']['error']:.4f} | "
                          f"{r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | {r['flip']:.4f} | – | "
-                         f"{r['multiple']['error']:.4f} | {r['multiple']['energy_ratio']:.3f} | – |")
+                         f"{r['multiple']['error']:.4f} ({r['multiple']['error_inside']:.4f}) | "
+                         f"{r['multiple']['energy_ratio']:.3f} | – | – |")
         for r in result["ours"]:
-            lines.append(f"| LightGraph | λ={r['iterations']}, k={r['points_per_kernel']} | {r['seconds']:.2f} | "
+            setting = f"λ={r['iterations']}, k={r['points_per_kernel']}"
+            if r.get("ms_bounces", 0):
+                setting += f", b={r['ms_bounces']}, {r['samples']} spp"
+            lines.append(f"| LightGraph | {setting} | {r['seconds']:.2f} | "
                          f"{r['full']['error']:.4f} | {r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | "
-                         f"{r['flip']:.4f} | {r['single']['error']:.4f} | {r['multiple']['error']:.4f} | "
-                         f"{r['multiple']['energy_ratio']:.3f} | {r['equal_error_speedup']:.2f} |")
+                         f"{r['flip']:.4f} | {r['single']['error']:.4f} | {r['multiple']['error']:.4f} "
+                         f"({r['multiple']['error_inside']:.4f}) | {r['multiple']['energy_ratio']:.3f} | "
+                         f"{r.get('estimated_error', float('nan')):.3f} | {r['equal_error_speedup']:.2f} "
+                         f"({r.get('equal_error_speedup_inside', float('nan')):.2f}) / "
+                         f"{r.get('equal_flip_speedup', float('nan')):.2f} |")
         lines.append("")
     return "\n".join(lines)
 
@@ -163,7 +186,7 @@ def table(results, args):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="small images and few settings (a smoke test)")
-    parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire"])
+    parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire", "thick"])
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
     parser.add_argument("--replot", type=Path, metavar="RESULTS_JSON",
@@ -171,9 +194,12 @@ def main() -> None:
     args = parser.parse_args()
     if args.quick:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = [1, 5], [2], [1, 4, 16], 64, 0.25
+        args.bounce_iterations, args.bounce_runs = 5, [(1, 4)]
     else:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = (
-            [1, 5, 25, 100, 500], [1, 2, 5], [1, 4, 16, 64, 256], None, 1.0)
+            [1, 5, 25, 100], [2, 5], [1, 4, 16, 64, 256], None, 1.5)
+        # The convergent knob: b traced bounces ending in the MSG, over samples per pixel.
+        args.bounce_iterations, args.bounce_runs = 25, [(1, 4), (1, 16), (1, 64), (2, 64)]
     args.samples = 4
     stem = "trade-quick" if args.quick else "trade"
     target = args.out if args.quick else args.docs

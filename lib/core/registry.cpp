@@ -186,6 +186,11 @@ std::vector<ParamSpec> buildRegistry() {
 
         // --- render: lg_render_tile
         intParam("render", "samples", 1, 1, 65536, "Camera rays per pixel (jittered)."),
+        intParam("render", "ms_bounces", 0, 0, 64,
+                 "Multiple scattering: 0 reads the multiple-scattering grid along camera rays (the "
+                 "paper's estimator, no noise); b > 0 traces b real scattering bounces from one point "
+                 "per camera ray (free flights, next-event estimation) and then reads the grid: noisier, "
+                 "and closer to a path tracer as b grows."),
         intParam("render", "seed", 0, 0, kMaxInt, "Seed of every random decision of the render."),
         floatParam("render", "primary_step", 1.0, 0.01, 1e4, false,
                    "Step of camera rays, in density voxels."),

@@ -313,7 +313,13 @@ BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSett
 void applyProbes(const Context& context, const Scene& lights, const BakeProbes& probed, const BakeSettings& settings,
                  MsgGrid& grid, Msg& msg) {
     msg.skipped = probed.skip;
-    if (probed.probes.positions.empty() || probed.skip) return;
+    if (probed.skip) {  // what the probes found is all there is to report
+        msg.calibration.probes = int(probed.probes.positions.size());
+        msg.calibration.msToSingle = probed.probes.msToSingle();
+        msg.calibration.seconds = probed.probes.seconds;
+        return;
+    }
+    if (probed.probes.positions.empty()) return;
     msg.calibration = calibrateMsg(context, lights, probed.probes, grid, settings.calibration);
     const CalibrationReport& r = msg.calibration;
     std::ostringstream line;

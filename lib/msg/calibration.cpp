@@ -1,10 +1,5 @@
-// Path-traced probes and the MSG correction they fit (see calibration.h).
-//
-// A probe at x estimates the fluence φ_ms(x) of light that has scattered at least once before
-// reaching x: from x a uniform direction, a free flight through the medium to a collision y
-// (pdf σ_t T), next-event estimation of the direct fluence φ_d(y) there, and so on. With
-// isotropic scattering every collision k adds β_k (α φ_d(y_k) + 4π j(y_k)/σ_t(y_k)) and then
-// β_{k+1} = α β_k: exactly what the renderer's MS term weights by α/(4π) at x.
+// Path-traced probes and the MSG correction they fit (see calibration.h). A probe's walks are
+// scene/medium_walk.h's: unbiased estimates of the multiply scattered fluence at the probe.
 #include "msg/calibration.h"
 
 #include <chrono>
@@ -19,6 +14,7 @@
 #include "core/rng.h"
 #include "graph/point_grid.h"
 #include "msg/msg_grid.h"
+#include "scene/medium_walk.h"
 #include "volume/active_region.h"
 #include "volume/march.h"
 
@@ -56,12 +52,6 @@ namespace {
 
 constexpr uint64_t kProbeSalt = 0x70726f6265ULL;  // "probe"
 
-Vec3 uniformDirection(RandomStream& rng) {
-    const double z = 1 - 2 * double(rng.uniform()), phi = 2 * kPi * double(rng.uniform());
-    const double s = std::sqrt(std::max(0.0, 1 - z * z));
-    return {s * std::cos(phi), s * std::sin(phi), z};
-}
-
 // Largest raw value of the grid's active voxels and tiles.
 float maxActiveValue(const openvdb::FloatGrid& grid) {
     float m = 0;
@@ -69,36 +59,29 @@ float maxActiveValue(const openvdb::FloatGrid& grid) {
     return m;
 }
 
-// Random walks through one scene's medium. One instance per thread.
+// Probe positions and their walks through one scene's medium. One instance per thread.
 class ProbeTracer {
 public:
     ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
-        : scene_(scene), shading_(scene.shading), settings_(settings), region_(region),
-          grid_(*scene.volume->grids().density), map_(grid_), spans_(scene.volume->grids().densitySpans.get()),
-          density_(grid_), medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
-          shadows_(*scene.volume, medium_, settings.step * scene.volume->voxelSize(),
-                   minPositiveComponent(shading_.extinction), settings.cutoff),
-          step_(settings.step * scene.volume->voxelSize()), densityMax_(medium_(densityMax)) {
-        const Rgb& s = shading_.extinction;
-        sigmaMean_ = s.mean();
-        grey_ = s.r == s.g && s.g == s.b;
-        if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
-    }
+        : settings_(settings), region_(region), grid_(*scene.volume->grids().density), density_(grid_),
+          walk_(scene, settings.step, settings.cutoff), extinction_(scene.shading.extinction),
+          densityMax_(walk_.medium()(densityMax)) {}
 
     // A position drawn in proportion to the medium's density (rejection from uniform draws in
-    // the active voxels); false when none was accepted within the attempts.
+    // the active voxels), kept with the transmittance towards a uniform direction when weighting
+    // by visibility; false when none was accepted within the attempts.
     bool drawPosition(RandomStream& rng, Vec3& out) {
         if (densityMax_ <= 0) return false;
         for (int attempt = 0; attempt < 4096; ++attempt) {
             const openvdb::Vec3d index = region_.draw(rng);
-            const float rho = medium_(density_.sample(index));
+            const float rho = walk_.medium()(density_.sample(index));
             if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
             if (settings_.visibleWeighting) {
-                // Kept with the transmittance towards a uniform direction: in proportion to density
-                // times the mean transmittance to outside, how likely a camera anywhere sees it.
-                const Vec3 towards = uniformDirection(rng);
-                const auto escape = shadows_.march(index, map_.direction(towards), kFarDistance, rng);
-                if (rng.uniform() >= ShadowMarcher::transmittance(escape, shading_.extinction).mean()) continue;
+                // In proportion to density times the mean transmittance to outside: how likely
+                // a camera anywhere sees the point.
+                const Vec3 towards = uniformSphereDirection(rng);
+                const auto escape = walk_.shadows().march(index, walk_.map().direction(towards), kFarDistance, rng);
+                if (rng.uniform() >= ShadowMarcher::transmittance(escape, extinction_).mean()) continue;
             }
             const openvdb::Vec3d w = grid_.indexToWorld(index);
             out = {w.x(), w.y(), w.z()};
@@ -107,106 +90,21 @@ public:
         return false;
     }
 
-    // Σ_lights mean(value · T): the fluence of unscattered light at p.
-    Rgb directFluence(const Vec3& p, RandomStream& rng) {
-        const openvdb::Vec3d index = map_.position(p);
-        Rgb sum;
-        for (const auto& light : scene_.lights) {
-            const int samples = light->samples();
-            Rgb lightSum;
-            for (int s = 0; s < samples; ++s) {
-                const float u1 = rng.uniform(), u2 = rng.uniform();
-                const LightSample ls = light->sample(p, u1, u2);
-                if (ls.value.isBlack()) continue;
-                const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
-                lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
-            }
-            sum += lightSum * (1.0f / float(samples));
-        }
-        return sum;
-    }
+    Rgb directFluence(const Vec3& p, RandomStream& rng) { return walk_.directFluence(p, rng); }
 
-    // One estimate of the multiply scattered fluence at x.
+    // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette).
     Rgb walk(const Vec3& x, RandomStream& rng) {
-        Rgb beta(1.0f), sum;
-        Vec3 p = x;
-        for (int bounce = 0; bounce < settings_.maxBounces; ++bounce) {
-            const Vec3 dir = uniformDirection(rng);
-            const double target = -std::log(1.0 - double(rng.uniform())) / sigmaMean_;  // density depth
-            double t;
-            float rho;
-            if (!freeFlight(map_.position(p), map_.direction(dir), target, rng, t, rho)) break;
-            p = p + dir * t;
-            if (!grey_)  // sampled with the mean extinction: weight σ_c T_c / (σ̄ T̄)
-                for (int c = 0; c < 3; ++c)
-                    beta[c] *= shading_.extinction[c] / sigmaMean_ *
-                               float(std::exp(-(double(shading_.extinction[c]) - sigmaMean_) * target));
-            sum += beta * (shading_.albedo * directFluence(p, rng) + emitted(p, rho));
-            beta = beta * shading_.albedo;
-            const float survive = std::min(1.0f, beta.maxComponent());  // roulette on the throughput
-            if (!(survive > 0) || rng.uniform() >= survive) break;
-            beta = beta * (1.0f / survive);
-        }
-        return sum;
+        return walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float) { return Rgb(); });
     }
 
 private:
-    // Marches from `index` along `indexPerWorld` until the density depth reaches `target`;
-    // returns the world distance t of that collision and the density there, or false when the
-    // ray leaves the medium first. Density is taken constant over each jittered step.
-    bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, RandomStream& rng,
-                    double& t, float& rho) {
-        if (!spans_.start(index, indexPerWorld, map_.worldPerIndex, 0, kFarDistance)) return false;
-        const double offset = rng.uniform() * step_;
-        double depth = 0, t0, t1;
-        while (spans_.next(t0, t1)) {
-            const double k = std::ceil((t0 - offset) / step_);
-            for (double s = offset + std::max(k, 0.0) * step_; s <= t1; s += step_) {
-                const float r = medium_(density_.sample(index + indexPerWorld * s));
-                if (r <= 0) continue;
-                const double segment = double(r) * step_;
-                if (depth + segment >= target) {
-                    t = std::max(0.0, s - 0.5 * step_ + (target - depth) / double(r));
-                    rho = r;
-                    return true;
-                }
-                depth += segment;
-            }
-        }
-        return false;
-    }
-
-    // 4π j/σ_t: the fluence estimate of emission met at a collision (see VertexLighter::emitted).
-    Rgb emitted(const Vec3& p, float rho) const {
-        if (!emission_) return Rgb();
-        const auto& grids = scene_.volume->grids();
-        const openvdb::Vec3d e = grids.emissionSharesIndexSpace ? map_.position(p)
-                                                                : grids.emission->transform().worldToIndex(toVdb(p));
-        const Rgb j = shading_.emission(emission_->sample(e));
-        if (shading_.emissionIsRadiance) return j * float(4 * kPi);
-        Rgb out;
-        for (int c = 0; c < 3; ++c) {
-            const float sigma = shading_.extinction[c] * rho;
-            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
-        }
-        return out;
-    }
-
-    const Scene& scene_;
-    const Shading& shading_;
     const CalibrationSettings& settings_;
     const ActiveRegion& region_;
     const openvdb::FloatGrid& grid_;
-    IndexMap map_;
-    SpanWalker spans_;
     GridSampler density_;
-    DensityMapping medium_;
-    ShadowMarcher shadows_;
-    std::unique_ptr<GridSampler> emission_;
-    double step_;
+    MediumWalk walk_;
+    Rgb extinction_;
     float densityMax_;
-    double sigmaMean_ = 0;
-    bool grey_ = true;
 };
 
 // Gaussian kernel sums of the probes' fluence and of the graph's estimate around a point.

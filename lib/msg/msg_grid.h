@@ -31,13 +31,19 @@ public:
         return {v.x(), v.y(), v.z()};
     }
 
-    // The in-scattering source radiance for primary density rho (scaled and clamped): what
-    // lg_render_tile weights by T (1 - e^{-σ_t Δ}). The density mask and the bake's fitted
-    // density response restore the detail the coarse grid cannot hold.
-    Rgb radiance(Rgb raw, float rho) const {
+    // The multiply scattered fluence the grid stands for at a point of primary density rho
+    // (scaled and clamped): the raw value under the density mask and the bake's fitted density
+    // response, which restore the detail the coarse grid cannot hold.
+    Rgb fluence(Rgb raw, float rho) const {
         const Shading& s = msg_.scene().shading;
         const float mask = s.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), s.scatterMaskPower) : 1.0f;
-        return raw * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale * mask * response_(rho));
+        return raw * (mask * response_(rho));
+    }
+
+    // The in-scattering source radiance: what lg_render_tile weights by T (1 - e^{-σ_t Δ}).
+    Rgb radiance(Rgb raw, float rho) const {
+        const Shading& s = msg_.scene().shading;
+        return fluence(raw, rho) * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale);
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {

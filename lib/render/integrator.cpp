@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "msg/msg_grid.h"
+#include "render/bounces.h"
 #include "volume/march.h"
 
 namespace lg {
@@ -35,6 +36,7 @@ struct Integrator::State {
     const openvdb::math::Transform* emissionTransform = nullptr;  // when not sharing index space
     std::vector<LightEntry> lights;
     std::unique_ptr<MsgSampler> multiple;  // null: no multiple scattering
+    std::unique_ptr<TracedBounces> bounces;  // ms_bounces > 0: traced bounces, then the MSG
     double primaryStep;  // world units
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
 
@@ -53,6 +55,7 @@ struct Integrator::State {
             if (!grids.emissionSharesIndexSpace) emissionTransform = &grids.emission->transform();
         }
         if (msg && n.multiple) multiple = std::make_unique<MsgSampler>(*msg);
+        if (multiple && rs.msBounces > 0) bounces = std::make_unique<TracedBounces>(s, rs, *multiple);
         primaryStep = rs.primaryStep * s.volume->voxelSize();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         if (needs.lights) {
@@ -105,9 +108,20 @@ struct Integrator::State {
 
     RadianceSample trace(Vec3 eye, Vec3 dir, RandomStream& rng) {
         RadianceSample out;
+        StepReservoir reservoir;
+        // The bounces' own stream: every other term keeps its numbers whatever ms_bounces is.
+        RandomStream bounceRng = rng.split(0x626f756e6365ULL);
+        march(eye, dir, rng, out, reservoir, bounceRng);
+        if (reservoir.total > 0) out.multiple += reservoir.estimate(bounces->fluence(reservoir.point, bounceRng));
+        return out;
+    }
+
+    // The primary march: every term but traced bounces, which it only picks a point for.
+    void march(Vec3 eye, Vec3 dir, RandomStream& rng, RadianceSample& out, StepReservoir& reservoir,
+               RandomStream& bounceRng) {
         const openvdb::Vec3d indexOrigin = map.position(eye);
         const openvdb::Vec3d indexPerWorld = map.direction(dir);
-        if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFarDistance)) return out;
+        if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFarDistance)) return;
         // Shadow rays draw from their own stream: the camera ray's numbers (and so every AOV)
         // stay the same whichever AOVs are requested.
         RandomStream lightRng = rng.split(0x6c69676874ULL);
@@ -142,24 +156,25 @@ struct Integrator::State {
                 if (needs.lights && !lights.empty())
                     out.single += T * opacity * singleWeight * incidentLight(world, index, lightRng);
                 if (!j.isBlack()) out.emission += T * (shading.emissionIsRadiance ? opacity : emissionWeight) * j;
-                if (multiple)
+                if (bounces)
+                    reservoir.offer(world, T * opacity * shading.albedo * float(kInv4Pi), bounceRng);
+                else if (multiple)
                     out.multiple += T * opacity * multiple->radiance(multiple->raw(toVdb(world)), rho);
                 T = T * stepT;
                 if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
                     if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination
                         out.transmittance = Rgb();
-                        return out;
+                        return;
                     }
                     T = T * 2.0f;
                 }
                 if (T.maxComponent() == 0) {  // opaque: nothing further is visible
                     out.transmittance = T;
-                    return out;
+                    return;
                 }
             }
         }
         out.transmittance = T;
-        return out;
     }
 };
 

@@ -11,6 +11,7 @@ RenderSettings RenderSettings::fromParams(const ParamReader& params) {
     s.primaryStep = params.getFloat("primary_step");
     s.shadowStep = params.getFloat("shadow_step");
     s.cutoff = float(params.getFloat("cutoff"));
+    s.msBounces = int(params.getInt("ms_bounces"));
     return s;
 }
 

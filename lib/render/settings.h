@@ -15,6 +15,7 @@ struct RenderSettings {
     double primaryStep = 1;  // in density voxels
     double shadowStep = 3;   // in density voxels
     float cutoff = 0.005f;   // transmittance at which Russian roulette starts; 0 = never
+    int msBounces = 0;       // traced scattering bounces before the MSG (0: the MSG alone)
 
     static RenderSettings fromParams(const ParamReader& params);
 };

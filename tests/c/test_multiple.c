@@ -578,6 +578,175 @@ static void graph_and_bake_can_be_cancelled(void** state) {
     lg_context_release(c);
 }
 
+/* The probes calibrate every default bake and say how good it is; an MSG read back from its
+ * cache reports the same figures. */
+static void probes_report_the_bake_quality(void** state) {
+    static const char* const figures[] = {"probes", "estimated_error", "energy_error", "graph_ratio",
+                                          "graph_error", "ms_to_single", "skipped", "seconds"};
+    double value[8], back_value[8];
+    char path[1024];
+    lg_msg* back = NULL;
+    size_t i;
+    (void)state;
+    for (i = 0; i < 8; ++i) {
+        LG_CHECK(lg_msg_quality(msg, figures[i], &value[i]));
+        assert_true(isfinite(value[i]) && value[i] >= 0);
+    }
+    assert_true(value[0] == 8192);               /* the default probe count: all placed */
+    assert_true(value[1] > 0 && value[1] < 1);   /* estimated_error */
+    assert_true(value[2] > 0 && value[2] < 0.2); /* energy_error */
+    assert_true(value[3] > 0);                   /* graph_ratio */
+    assert_true(value[5] > 0.01);                /* ms_to_single: a lit cloud scatters */
+    assert_true(value[6] == 0);                  /* not skipped */
+    snprintf(path, sizeof path, "%s/cloud_quality_ms.vdb", test_tmp_dir());
+    LG_CHECK(lg_msg_write(msg, path));
+    LG_CHECK(lg_msg_read(ctx, scene, path, &back));
+    for (i = 0; i < 8; ++i) {
+        LG_CHECK(lg_msg_quality(back, figures[i], &back_value[i]));
+        assert_true(back_value[i] == value[i]);
+    }
+    lg_msg_release(back);
+    LG_EXPECT_ERROR(lg_msg_quality(msg, "accuracy", &value[0]), LG_ERROR_INVALID_ARGUMENT, "'accuracy'");
+    LG_EXPECT_ERROR(lg_msg_quality(msg, NULL, &value[0]), LG_ERROR_INVALID_ARGUMENT, "figure");
+    LG_EXPECT_ERROR(lg_msg_quality(msg, "probes", NULL), LG_ERROR_INVALID_ARGUMENT, "value");
+    LG_EXPECT_ERROR(lg_msg_quality(NULL, "probes", &value[0]), LG_ERROR_INVALID_ARGUMENT, "msg");
+}
+
+/* Calibration off gives the graph's own estimate: the same active voxels, values that differ
+ * from the calibrated ones by a positive, finite factor; bad calibration parameters are errors. */
+static void calibration_corrects_the_graph_estimate(void** state) {
+    lg_params* p = test_params();
+    lg_msg* raw = NULL;
+    float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
+    double probes = -1;
+    int i, differ = 0;
+    (void)state;
+    LG_CHECK(lg_params_set_string(p, "calibration", "off"));
+    LG_CHECK(lg_msg_bake(ctx, graph, NULL, p, &raw));
+    LG_CHECK(lg_msg_quality(raw, "probes", &probes));
+    assert_true(probes == 0);
+    sample_all(msg, LG_MSG_RAW, a);
+    sample_all(raw, LG_MSG_RAW, b);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) {
+        assert_true((a[i] == 0) == (b[i] == 0));
+        if (b[i] == 0) continue;
+        assert_true(isfinite(a[i] / b[i]) && a[i] / b[i] > 0);
+        differ += a[i] != b[i];
+    }
+    assert_true(differ > 50);
+    lg_msg_release(raw);
+    LG_CHECK(lg_params_set_string(p, "calibration", "maybe"));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &raw), LG_ERROR_INVALID_ARGUMENT, "'calibration'");
+    LG_CHECK(lg_params_set_string(p, "calibration", "probes"));
+    LG_CHECK(lg_params_set_string(p, "probe_weighting", "everywhere"));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &raw), LG_ERROR_INVALID_ARGUMENT, "'probe_weighting'");
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "probes", 4));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &raw), LG_ERROR_INVALID_ARGUMENT, "'probes'");
+    lg_params_destroy(p);
+}
+
+/* A nearly transparent cloud scatters almost nothing twice: the bake is skipped (zero grid, a log
+ * line) unless skip_below is 0. */
+static void negligible_multiple_scattering_skips_the_bake(void** state) {
+    lg_params* p = test_params();
+    lg_scene* thin = NULL;
+    lg_graph* g = NULL;
+    lg_msg *skipped = NULL, *kept = NULL;
+    float rgb[GRID_N * GRID_N * GRID_N * 3];
+    double flag = -1, ratio = -1;
+    int i, nonzero = 0;
+    (void)state;
+    LG_CHECK(lg_params_set_float(p, "density_scale", 0.01));
+    LG_CHECK(lg_scene_create(ctx, cloud, &sun, 1, p, &thin));
+    lg_params_destroy(p);
+    g = graph_of(ctx, thin, 2, 0);
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &skipped));
+    LG_CHECK(lg_msg_quality(skipped, "skipped", &flag));
+    LG_CHECK(lg_msg_quality(skipped, "ms_to_single", &ratio));
+    assert_true(flag == 1);
+    assert_true(ratio > 0 && ratio < 0.01);
+    sample_all(skipped, LG_MSG_RAW, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) assert_true(rgb[i] == 0.0f);
+    p = test_params();
+    LG_CHECK(lg_params_set_float(p, "skip_below", 0));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &kept));
+    lg_params_destroy(p);
+    LG_CHECK(lg_msg_quality(kept, "skipped", &flag));
+    assert_true(flag == 0);
+    sample_all(kept, LG_MSG_RAW, rgb);
+    for (i = 0; i < GRID_N * GRID_N * GRID_N * 3; ++i) nonzero += rgb[i] > 0;
+    assert_true(nonzero > 50);
+    lg_msg_release(skipped);
+    lg_msg_release(kept);
+    lg_graph_release(g);
+    lg_scene_release(thin);
+}
+
+/* ms_bounces > 0: traced bounces ending in the MSG. The same pixels whatever the tiling and the
+ * thread count; other AOVs unchanged; the mean near the MSG-only estimate (both estimate the same
+ * multiple scattering); out-of-range values refused. */
+static void traced_bounces_are_deterministic_and_consistent(void** state) {
+    const int W = 24, H = 18;
+    lg_params* p = test_params();
+    lg_camera* camera = NULL;
+    lg_context* serial = NULL;
+    float* full = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* rows = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* grid_only = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* single_a = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    float* single_b = (float*)calloc((size_t)W * H * 3, sizeof(float));
+    double sum_traced = 0, sum_grid = 0;
+    int i, y;
+    (void)state;
+    LG_CHECK(lg_params_set_float3(p, "position", 0, 0.2, 4));
+    LG_CHECK(lg_params_set_float3(p, "look_at", 0, 0, 0));
+    LG_CHECK(lg_params_set_float(p, "fov", 35));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    lg_params_destroy(p);
+    LG_CHECK(lg_context_create(&serial));
+    LG_CHECK(lg_context_set_threads(serial, 1));
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "samples", 64));
+    {
+        lg_aov_buffer b[2] = {{LG_AOV_MULTIPLE, 0, grid_only, 3, 3 * W}, {LG_AOV_SINGLE, 0, single_a, 3, 3 * W}};
+        LG_CHECK(lg_render_tile(ctx, scene, camera, msg, p, W, H, 0, 0, W, H, b, 2));
+    }
+    LG_CHECK(lg_params_set_int(p, "ms_bounces", 2));
+    {
+        lg_aov_buffer b[2] = {{LG_AOV_MULTIPLE, 0, full, 3, 3 * W}, {LG_AOV_SINGLE, 0, single_b, 3, 3 * W}};
+        LG_CHECK(lg_render_tile(ctx, scene, camera, msg, p, W, H, 0, 0, W, H, b, 2));
+    }
+    for (y = 0; y < H; ++y) {
+        lg_aov_buffer one = {LG_AOV_MULTIPLE, 0, rows + (size_t)y * W * 3, 3, 3 * W};
+        LG_CHECK(lg_render_tile(serial, scene, camera, msg, p, W, H, 0, y, W, 1, &one, 1));
+    }
+    assert_memory_equal(full, rows, sizeof(float) * W * H * 3);
+    assert_memory_equal(single_a, single_b, sizeof(float) * W * H * 3);
+    for (i = 0; i < W * H * 3; ++i) {
+        assert_true(isfinite(full[i]) && full[i] >= 0);
+        sum_traced += full[i];
+        sum_grid += grid_only[i];
+    }
+    assert_true(sum_grid > 0);
+    assert_true(fabs(sum_traced / sum_grid - 1) < 0.3);
+    LG_CHECK(lg_params_set_int(p, "ms_bounces", 65));
+    {
+        lg_aov_buffer one = {LG_AOV_MULTIPLE, 0, full, 3, 3 * W};
+        LG_EXPECT_ERROR(lg_render_tile(ctx, scene, camera, msg, p, W, H, 0, 0, W, H, &one, 1),
+                        LG_ERROR_INVALID_ARGUMENT, "'ms_bounces'");
+    }
+    lg_params_destroy(p);
+    lg_context_release(serial);
+    lg_camera_release(camera);
+    free(full);
+    free(rows);
+    free(grid_only);
+    free(single_a);
+    free(single_b);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(graphs_meet_their_contract),
@@ -595,6 +764,10 @@ int main(void) {
         cmocka_unit_test(one_and_a_thousand_iterations_work),
         cmocka_unit_test(rendering_adds_multiple_scattering),
         cmocka_unit_test(graph_and_bake_can_be_cancelled),
+        cmocka_unit_test(probes_report_the_bake_quality),
+        cmocka_unit_test(calibration_corrects_the_graph_estimate),
+        cmocka_unit_test(negligible_multiple_scattering_skips_the_bake),
+        cmocka_unit_test(traced_bounces_are_deterministic_and_consistent),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

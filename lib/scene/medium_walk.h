@@ -1,0 +1,166 @@
+// Random walks through a scene's medium with next-event estimation: the unbiased estimate of the
+// fluence of light that has scattered at least once before reaching a point. Shared by the bake's
+// path-traced probes (msg/calibration.cpp) and the renderer's traced bounces
+// (render/bounces.h). Include only where rays are marched: it pulls in OpenVDB. One instance
+// per thread.
+//
+// From x: a uniform direction, a free flight to a collision y (pdf σ_t T), next-event estimation
+// of the direct fluence φ_d(y) there, and so on. With isotropic scattering, collision k adds
+// β_k (α φ_d(y_k) + 4π j(y_k)/σ_t(y_k)) and β_{k+1} = α β_k: exactly the fluence that the
+// renderer's multiple-scattering term weighs by α/(4π) at x.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "core/rng.h"
+#include "scene/scene.h"
+#include "volume/march.h"
+
+namespace lg {
+
+inline Vec3 uniformSphereDirection(RandomStream& rng) {
+    const double z = 1 - 2 * double(rng.uniform()), phi = 2 * kPi * double(rng.uniform());
+    const double s = std::sqrt(std::max(0.0, 1 - z * z));
+    return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+class MediumWalk {
+public:
+    // `step` in density voxels, of free flights and shadow rays; shadow rays continue by Russian
+    // roulette below transmittance `cutoff`. The medium is the shadow rays' (density_scale ·
+    // shadow_density_scale, clamped), the one light crosses between scattering events.
+    MediumWalk(const Scene& scene, double step, float cutoff)
+        : scene_(scene), shading_(scene.shading), map_(*scene.volume->grids().density),
+          spans_(scene.volume->grids().densitySpans.get()), density_(*scene.volume->grids().density),
+          medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
+          shadows_(*scene.volume, medium_, step * scene.volume->voxelSize(), minPositiveComponent(shading_.extinction),
+                   cutoff),
+          step_(step * scene.volume->voxelSize()) {
+        const Rgb& s = shading_.extinction;
+        sigmaMean_ = s.mean();
+        grey_ = s.r == s.g && s.g == s.b;
+        if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
+    }
+
+    const IndexMap& map() const { return map_; }
+    const DensityMapping& medium() const { return medium_; }
+    ShadowMarcher& shadows() { return shadows_; }
+
+    // Σ_lights mean(value · T): the fluence of unscattered light at p.
+    Rgb directFluence(const Vec3& p, RandomStream& rng) {
+        const openvdb::Vec3d index = map_.position(p);
+        Rgb sum;
+        for (const auto& light : scene_.lights) {
+            const int samples = light->samples();
+            Rgb lightSum;
+            for (int s = 0; s < samples; ++s) {
+                const float u1 = rng.uniform(), u2 = rng.uniform();
+                const LightSample ls = light->sample(p, u1, u2);
+                if (ls.value.isBlack()) continue;
+                const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
+                lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+            }
+            sum += lightSum * (1.0f / float(samples));
+        }
+        return sum;
+    }
+
+    // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
+    // roulette (or after maxBounces collisions); with bounces = b > 0 it ends at the b-th
+    // collision y_b and adds β_b α remainder(y_b, ρ), `remainder` standing for the multiply
+    // scattered fluence there (the MSG).
+    template <typename Remainder>
+    Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder) {
+        Rgb beta(1.0f), sum;
+        Vec3 p = x;
+        const int limit = bounces > 0 ? bounces : maxBounces;
+        for (int k = 1; k <= limit; ++k) {
+            float rho;
+            if (!collide(p, uniformSphereDirection(rng), rng, beta, p, rho)) break;
+            sum += beta * (shading_.albedo * directFluence(p, rng) + emitted(p, rho));
+            if (k == bounces) {
+                sum += beta * shading_.albedo * remainder(p, rho);
+                break;
+            }
+            beta = beta * shading_.albedo;
+            const float survive = std::min(1.0f, beta.maxComponent());  // roulette on the throughput
+            if (!(survive > 0) || rng.uniform() >= survive) break;
+            beta = beta * (1.0f / survive);
+        }
+        return sum;
+    }
+
+private:
+    // A free flight from p along unit `dir`: false when it leaves the medium; else the collision
+    // point and the density there, with the chromatic weight σ_c T_c / (σ̄ T̄) folded into beta
+    // (the flight is sampled with the mean extinction σ̄).
+    bool collide(const Vec3& p, const Vec3& dir, RandomStream& rng, Rgb& beta, Vec3& at, float& rho) {
+        const double target = -std::log(1.0 - double(rng.uniform())) / sigmaMean_;  // density depth
+        double t;
+        if (!freeFlight(map_.position(p), map_.direction(dir), target, rng, t, rho)) return false;
+        at = p + dir * t;
+        if (!grey_)
+            for (int c = 0; c < 3; ++c)
+                beta[c] *= shading_.extinction[c] / float(sigmaMean_) *
+                           float(std::exp(-(double(shading_.extinction[c]) - sigmaMean_) * target));
+        return true;
+    }
+
+    // Marches until the density depth reaches `target`: the world distance t of the collision and
+    // the density there, or false when the ray leaves the medium first. Density is constant over
+    // each jittered step.
+    bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, RandomStream& rng,
+                    double& t, float& rho) {
+        if (!(sigmaMean_ > 0)) return false;
+        if (!spans_.start(index, indexPerWorld, map_.worldPerIndex, 0, kFarDistance)) return false;
+        const double offset = rng.uniform() * step_;
+        double depth = 0, t0, t1;
+        while (spans_.next(t0, t1)) {
+            const double k = std::ceil((t0 - offset) / step_);
+            for (double s = offset + std::max(k, 0.0) * step_; s <= t1; s += step_) {
+                const float r = medium_(density_.sample(index + indexPerWorld * s));
+                if (r <= 0) continue;
+                const double segment = double(r) * step_;
+                if (depth + segment >= target) {
+                    t = std::max(0.0, s - 0.5 * step_ + (target - depth) / double(r));
+                    rho = r;
+                    return true;
+                }
+                depth += segment;
+            }
+        }
+        return false;
+    }
+
+    // 4π j/σ_t: the fluence estimate of emission met at a collision (as the bake's vertex light).
+    Rgb emitted(const Vec3& p, float rho) const {
+        if (!emission_) return Rgb();
+        const auto& grids = scene_.volume->grids();
+        const openvdb::Vec3d e = grids.emissionSharesIndexSpace ? map_.position(p)
+                                                                : grids.emission->transform().worldToIndex(toVdb(p));
+        const Rgb j = shading_.emission(emission_->sample(e));
+        if (shading_.emissionIsRadiance) return j * float(4 * kPi);
+        Rgb out;
+        for (int c = 0; c < 3; ++c) {
+            const float sigma = shading_.extinction[c] * rho;
+            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
+        }
+        return out;
+    }
+
+    const Scene& scene_;
+    const Shading& shading_;
+    IndexMap map_;
+    SpanWalker spans_;
+    GridSampler density_;
+    DensityMapping medium_;
+    ShadowMarcher shadows_;
+    std::unique_ptr<GridSampler> emission_;
+    double step_;
+    double sigmaMean_ = 0;
+    bool grey_ = true;
+};
+
+}  // namespace lg
