@@ -398,6 +398,13 @@ LG_API lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, doub
  * Kept in the MSG's .vdb file, so an MSG read back reports the same figures.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, unknown figure). Since 0.2. */
 LG_API lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* value);
+/* The density response g that the probes fitted: LG_MSG_RADIANCE and LG_MSG_EMISSION are the
+ * raw grid times g(ρ), ρ the scaled density at the point; g is piecewise linear in ln ρ between
+ * `count` knots (ln ρ increasing, factor ≥ 0) and constant beyond them; count 0 means g = 1.
+ * For hosts that shade the raw grid themselves (the Blender add-on builds g from nodes). Call
+ * with NULL arrays to learn count, then with arrays of count floats each.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL msg or count). Since 0.2. */
+LG_API lg_status lg_msg_density_response(const lg_msg* msg, size_t* count, float* log_density, float* factor);
 /* Sum over the vertices of iteration `iteration` of the light they received and of the light
  * after diffusion (equal up to rounding: diffusion conserves energy). Baked MSGs only. */
 LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3],

@@ -231,6 +231,20 @@ lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* value) {
     });
 }
 
+lg_status lg_msg_density_response(const lg_msg* msg, size_t* count, float* log_density, float* factor) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(count, "count");
+        const lg::DensityResponse& r = msg->msg->calibration.response;
+        if (log_density && factor) {
+            const size_t n = std::min(*count, r.factor.size());
+            std::copy(r.logDensity.begin(), r.logDensity.begin() + long(n), log_density);
+            std::copy(r.factor.begin(), r.factor.begin() + long(n), factor);
+        }
+        *count = r.factor.size();
+    });
+}
+
 lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3], double diffused[3]) {
     return guard(__func__, [&] {
         require(msg, "msg");

@@ -80,10 +80,11 @@ def _output_path(obj) -> str:
     return os.path.join(directory, f"{bpy.path.clean_name(obj.name)}_lightgraph.vdb")
 
 
-def _wire_material(material, node, settings, density_attribute: str) -> None:
-    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(ρ, 0, 1)^p × scale / 4π,
-    ρ = Density × grid value: our renderer's LG_MSG_EMISSION per unit length, on camera rays only
-    so Cycles does not scatter it again."""
+def _wire_material(material, node, settings, density_attribute: str, response=()) -> None:
+    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(ρ, 0, 1)^p × g(ρ) × scale / 4π,
+    ρ = Density × grid value, g the bake's density response (knots (ln ρ, factor), piecewise
+    linear, built from clamped Map Range nodes): our renderer's LG_MSG_EMISSION per unit length,
+    on camera rays only so Cycles does not scatter it again."""
     tree = material.node_tree
     nodes, links = tree.nodes, tree.links
     for old in [n for n in nodes if n.name.startswith(NODE_PREFIX)]:
@@ -111,7 +112,7 @@ def _wire_material(material, node, settings, density_attribute: str) -> None:
     links.new(clamp.outputs[0], mask.inputs[0])
     weight = add("ShaderNodeMath", "weight", operation="MULTIPLY")
     links.new(rho.outputs[0], weight.inputs[0])
-    links.new(mask.outputs[0], weight.inputs[1])
+    links.new(_response_nodes(add, links, rho.outputs[0], mask.outputs[0], response), weight.inputs[1])
     camera_only = add("ShaderNodeMath", "camera rays", operation="MULTIPLY")
     links.new(weight.outputs[0], camera_only.inputs[0])
     links.new(path.outputs["Is Camera Ray"], camera_only.inputs[1])
@@ -123,6 +124,32 @@ def _wire_material(material, node, settings, density_attribute: str) -> None:
     links.new(ms.outputs["Vector"], tint.inputs[0])
     links.new(tint.outputs[0], node.inputs["Emission Color"])
     links.new(strength.outputs[0], node.inputs["Emission Strength"])
+
+
+def _response_nodes(add, links, rho_socket, mask_socket, response):
+    """mask × g(ρ) as nodes: g = f₀ + Σ_k MapRange(ln ρ; x_k..x_{k+1} → 0..f_{k+1} − f_k, clamped)."""
+    if not response:
+        return mask_socket
+    log_rho = add("ShaderNodeMath", "ln rho", operation="LOGARITHM")
+    log_rho.inputs[1].default_value = math.e
+    links.new(rho_socket, log_rho.inputs[0])
+    total = add("ShaderNodeMath", "response", operation="MULTIPLY")
+    total.inputs[1].default_value = response[0][1]
+    links.new(mask_socket, total.inputs[0])
+    socket = total.outputs[0]
+    for k, ((x0, f0), (x1, f1)) in enumerate(zip(response, response[1:])):
+        piece = add("ShaderNodeMapRange", f"response {k}", clamp=True)
+        piece.inputs["From Min"].default_value, piece.inputs["From Max"].default_value = x0, x1
+        piece.inputs["To Min"].default_value, piece.inputs["To Max"].default_value = 0.0, f1 - f0
+        links.new(log_rho.outputs[0], piece.inputs["Value"])
+        scaled = add("ShaderNodeMath", f"response {k} masked", operation="MULTIPLY")
+        links.new(piece.outputs["Result"], scaled.inputs[0])
+        links.new(mask_socket, scaled.inputs[1])
+        summed = add("ShaderNodeMath", f"response {k} sum", operation="ADD")
+        links.new(socket, summed.inputs[0])
+        links.new(scaled.outputs[0], summed.inputs[1])
+        socket = summed.outputs[0]
+    return socket
 
 
 def bake(context, obj) -> Dict[str, Any]:
@@ -171,7 +198,7 @@ def bake(context, obj) -> Dict[str, Any]:
     volume_data.filepath = output
     volume_data.grids.load()
     volume_data.render.precision = "FULL"
-    _wire_material(material, node, settings, density_attribute)
+    _wire_material(material, node, settings, density_attribute, msg.density_response)
     context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
     return {"graph_reused": reused, "graph_seconds": graph_seconds,
             "bake_seconds": time.perf_counter() - start - graph_seconds, "path": output}

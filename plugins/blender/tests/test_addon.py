@@ -139,6 +139,8 @@ def test_bake_and_render_in_cycles(registered, tmp_path):
                           scatter_mask_power=settings.mask_power)
     msg = lg.Msg.read(ours_scene, baked)
     ours = lg.render(ours_scene, convert.camera_of(scene, obj), W, H, aovs=("single", "multiple"), msg=msg, samples=16)
+    response_nodes = [n for n in material.node_tree.nodes if n.name.startswith(addon.NODE_PREFIX + "response")]
+    assert bool(response_nodes) == bool(msg.density_response)  # the density response is wired when fitted
     ratio = ms_cycles.mean() / ours["multiple"].mean()
     print(f"MS in Cycles / ours: {ratio:.3f}; single in Cycles / ours: {single.mean() / ours['single'].mean():.3f}")
     assert 0.75 < ratio < 1.33

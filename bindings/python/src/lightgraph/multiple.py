@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import Any, Optional, Sequence, Tuple
+from typing import Any, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -206,6 +206,17 @@ class Msg(Handle):
         out = ffi.new("double*")
         check(lib.lg_msg_quality(self.cdata, figure.encode(), out))
         return out[0]
+
+    @property
+    def density_response(self) -> List[Tuple[float, float]]:
+        """The probes' density response g as knots (ln density, factor): RADIANCE and EMISSION
+        lookups are the raw grid times g, piecewise linear in ln density, constant beyond the
+        knots; [] means g = 1."""
+        count = ffi.new("size_t*")
+        check(lib.lg_msg_density_response(self.cdata, count, ffi.NULL, ffi.NULL))
+        xs, fs = ffi.new("float[]", max(count[0], 1)), ffi.new("float[]", max(count[0], 1))
+        check(lib.lg_msg_density_response(self.cdata, count, xs, fs))
+        return [(float(xs[i]), float(fs[i])) for i in range(count[0])]
 
     def vertex_energy(self, iteration: int) -> Tuple[Tuple[float, float, float], Tuple[float, float, float]]:
         """(received, diffused) light summed over the vertices of one iteration."""

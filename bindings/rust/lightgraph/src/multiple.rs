@@ -190,6 +190,15 @@ impl Msg {
         Ok(out)
     }
 
+    /// The probes' density response g as knots (ln density, factor); empty means g = 1.
+    pub fn density_response(&self) -> Result<Vec<(f32, f32)>> {
+        let mut count = 0usize;
+        check(unsafe { sys::lg_msg_density_response(self.raw(), &mut count, std::ptr::null_mut(), std::ptr::null_mut()) })?;
+        let (mut xs, mut fs) = (vec![0.0f32; count], vec![0.0f32; count]);
+        check(unsafe { sys::lg_msg_density_response(self.raw(), &mut count, xs.as_mut_ptr(), fs.as_mut_ptr()) })?;
+        Ok(xs.into_iter().zip(fs).take(count).collect())
+    }
+
     /// (received, diffused) light summed over one iteration's vertices.
     pub fn vertex_energy(&self, iteration: usize) -> Result<([f64; 3], [f64; 3])> {
         let (mut received, mut diffused) = ([0.0; 3], [0.0; 3]);
