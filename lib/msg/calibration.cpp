@@ -224,6 +224,17 @@ void refitResponse(DensityResponse& r, const std::vector<float>& rho, const std:
         for (float& f : r.factor) f *= float(before / after);
 }
 
+// Runs f(p) for every probe index in parallel (each writes only its own outputs, so results do
+// not depend on the thread count).
+template <typename F>
+void forEachProbe(const Context& context, size_t n, F&& f) {
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 64), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t p = range.begin(); p != range.end(); ++p) f(p);
+        });
+    });
+}
+
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
     if (n == 0 || !(sumReference > 0)) return 0;
@@ -316,8 +327,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
         const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
         std::vector<float> predicted(n);
-        for (size_t p = 0; p < n; ++p)
+        forEachProbe(context, n, [&](size_t p) {
             predicted[p] = (field.correction(field.sums(probes.positions[p])) * graph[p]).luminance();
+        });
         refitResponse(response, rho, fluence, predicted, base, settings.priorProbes);
     }
     for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
@@ -334,16 +346,19 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     Rgb global(1.0f);
     for (int c = 0; c < 3; ++c)
         if (sumBase[c] > 0) global[c] = sumRawFluence[c] / sumBase[c];
-    for (size_t p = 0; p < n; ++p) {
+    std::vector<double> fitted(n);  // leave-one-out: the probe's own weight (1) taken out of the sums
+    forEachProbe(context, n, [&](size_t p) {
         KernelSums s = field.sums(probes.positions[p]);
-        s.fluence = s.fluence - fluence[p];  // the probe's own weight is 1
+        s.fluence = s.fluence - fluence[p];
         s.graph = s.graph - graph[p];
-        const double phi = fluence[p].luminance();
-        const double scaled = (global * base[p]).luminance(), fitted = (field.correction(s) * graph[p]).luminance();
+        fitted[p] = (field.correction(s) * graph[p]).luminance();
+    });
+    for (size_t p = 0; p < n; ++p) {
+        const double phi = fluence[p].luminance(), scaled = (global * base[p]).luminance();
         sumFluence += phi;
         sumNoise += noise[p].luminance();
         sumGraphSq += (phi - scaled) * (phi - scaled);
-        sumFittedSq += (phi - fitted) * (phi - fitted);
+        sumFittedSq += (phi - fitted[p]) * (phi - fitted[p]);
         sumDirect += probes.direct[p].luminance();
     }
     report.probes = int(n);

@@ -166,6 +166,16 @@ def test_graph_statistics_and_rebake_with_new_lights(context, reference_scene, t
     assert diffused[0] == pytest.approx(received[0], rel=1e-4)  # diffusion conserves energy
     graph.write_ply(tmp / "graph.ply", 0, twice)
     assert (tmp / "graph.ply").read_text().startswith("ply")
+    # The probes' figures and density response, as the C API reports them; the response
+    # survives the cache.
+    assert base.quality("probes") > 1000 and 0 <= base.quality("estimated_error") < 1
+    assert twice.quality("graph_ratio") == pytest.approx(base.quality("graph_ratio"), rel=1e-4)
+    with pytest.raises(lg.InvalidArgumentError, match="accuracy"):
+        base.quality("accuracy")
+    knots = base.density_response
+    assert len(knots) == 8 and all(b[0] > a[0] for a, b in zip(knots, knots[1:]))
+    base.write(tmp / "ms.vdb")
+    assert lg.Msg.read(scene, tmp / "ms.vdb", context=context).density_response == knots
 
 
 def test_progress_reports_and_cancellation_leave_objects_valid(reference_scene):

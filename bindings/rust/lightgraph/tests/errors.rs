@@ -129,6 +129,14 @@ fn msg_cache_round_trip_and_rebake_with_new_lights() {
     let base = Msg::bake(&ctx, &graph, None, None).unwrap();
     let (received, diffused) = base.vertex_energy(0).unwrap();
     assert!(received[0] > 0.0 && ((diffused[0] - received[0]) / received[0]).abs() < 1e-4);
+    // What the probes measured, and the density response they fitted.
+    assert!(base.quality("probes").unwrap() > 1000.0);
+    let estimated = base.quality("estimated_error").unwrap();
+    assert!((0.0..1.0).contains(&estimated), "{estimated}");
+    assert_eq!(base.quality("accuracy").unwrap_err().status(), Status::InvalidArgument);
+    let knots = base.density_response().unwrap();
+    assert_eq!(knots.len(), 8);
+    assert!(knots.windows(2).all(|w| w[1].0 > w[0].0));
 }
 
 #[test]
