@@ -14,3 +14,11 @@ target_link_libraries(test_vdb_layout PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb
 target_compile_options(test_vdb_layout PRIVATE ${LG_WARNINGS})
 add_test(NAME test_vdb_layout COMMAND test_vdb_layout)
 set_tests_properties(test_vdb_layout PROPERTIES LABELS "c" TIMEOUT 300 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
+
+# The calibration's density response (header only).
+add_executable(test_density_response test_density_response.cpp)
+target_include_directories(test_density_response PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_density_response PRIVATE PkgConfig::CMOCKA)
+target_compile_options(test_density_response PRIVATE ${LG_WARNINGS})
+add_test(NAME test_density_response COMMAND test_density_response)
+set_tests_properties(test_density_response PROPERTIES LABELS "c" TIMEOUT 60)
