@@ -146,6 +146,22 @@ public:
         return s;
     }
 
+    // Relative standard error of the local ratio's numerator at x from the probes' noise
+    // variances (luminance): what the probes' noise leaves in the correction there.
+    double relativeNoise(const Vec3& x, const std::vector<float>& variance) const {
+        double weighted = 0, sum = 0;
+        const double r2 = radius_ * radius_;
+        near_.near(x, radius_, [&](int32_t p) {
+            const Vec3 d = positions_[size_t(p)] - x;
+            const double d2 = dot(d, d);
+            if (!(d2 < r2)) return;
+            const double w = std::exp(-d2 / twoSigma2_);
+            weighted += w * w * variance[size_t(p)];
+            sum += w * fluence_[size_t(p)].luminance();
+        });
+        return sum > 0 ? std::sqrt(weighted) / sum : 0.0;
+    }
+
     // The local ratio, shrunk towards the global one where few probes are near.
     Rgb correction(const KernelSums& s) const {
         Rgb c;
@@ -346,25 +362,34 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     Rgb global(1.0f);
     for (int c = 0; c < 3; ++c)
         if (sumBase[c] > 0) global[c] = sumRawFluence[c] / sumBase[c];
-    std::vector<double> fitted(n);  // leave-one-out: the probe's own weight (1) taken out of the sums
+    std::vector<float> noiseLuminance(n);
+    for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
+    std::vector<double> fitted(n), correctionNoise(n);
     forEachProbe(context, n, [&](size_t p) {
-        KernelSums s = field.sums(probes.positions[p]);
+        KernelSums s = field.sums(probes.positions[p]);  // leave-one-out: the probe's own weight (1) out
         s.fluence = s.fluence - fluence[p];
         s.graph = s.graph - graph[p];
         fitted[p] = (field.correction(s) * graph[p]).luminance();
+        correctionNoise[p] = field.relativeNoise(probes.positions[p], noiseLuminance);
     });
+    double sumCorrectionNoise = 0;  // Σ φ (relative noise)², for the fluence-weighted mean
     for (size_t p = 0; p < n; ++p) {
         const double phi = fluence[p].luminance(), scaled = (global * base[p]).luminance();
         sumFluence += phi;
         sumNoise += noise[p].luminance();
         sumGraphSq += (phi - scaled) * (phi - scaled);
         sumFittedSq += (phi - fitted[p]) * (phi - fitted[p]);
+        sumCorrectionNoise += phi * correctionNoise[p] * correctionNoise[p];
         sumDirect += probes.direct[p].luminance();
     }
     report.probes = int(n);
     report.graphRatio = global;
     report.graphError = netRelativeRms(sumGraphSq, sumNoise, sumFluence, n);
-    report.estimatedError = netRelativeRms(sumFittedSq, sumNoise, sumFluence, n);
+    // The leave-one-out misfit is what the correction cannot follow below its kernel; the
+    // correction's own noise comes on top (independent of it, so in quadrature).
+    const double misfit = netRelativeRms(sumFittedSq, sumNoise, sumFluence, n);
+    const double correction = sumFluence > 0 ? std::sqrt(sumCorrectionNoise / sumFluence) : 0;
+    report.estimatedError = std::sqrt(misfit * misfit + correction * correction);
     report.energyError = sumFluence > 0 ? std::sqrt(sumNoise) / sumFluence : 0;
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 

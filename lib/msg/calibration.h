@@ -60,7 +60,8 @@ struct CalibrationReport {
     int probes = 0;             // 0: not calibrated
     Rgb graphRatio{1.0f};       // MS fluence of the probes / the graph's estimate there, before correction
     double energyError = 0;     // relative standard error of the corrected MS energy (probe noise)
-    double estimatedError = 0;  // relative RMS error of the corrected MS at the probes, net of their noise
+    double estimatedError = 0;  // relative RMS error of the corrected MS at the probes: the leave-one-out
+                                // misfit net of the probes' noise, and the correction's own noise
     double graphError = 0;      // the same for the uncorrected estimate scaled by graphRatio
     double msToSingle = 0;      // MS fluence / single-scattering (direct) fluence at the probes
     double seconds = 0;         // wall clock of probes and correction
