@@ -26,7 +26,7 @@ static void run(lg_context* ctx, const char* name, lg_scene* scene, int iteratio
     lg_params* p;
     lg_graph* graph;
     lg_msg* msg;
-    double t0, t1, t2, sp, se, sa, sl, sd, sr;
+    double t0, t1, t2, sp, se, sa, sl, sd, sr, sq;
     uint64_t bytes;
     CHECK(lg_params_create(&p));
     CHECK(lg_params_set_int(p, "iterations", iterations));
@@ -43,9 +43,10 @@ static void run(lg_context* ctx, const char* name, lg_scene* scene, int iteratio
     CHECK(lg_msg_stage_seconds(msg, "lighting", &sl));
     CHECK(lg_msg_stage_seconds(msg, "diffusion", &sd));
     CHECK(lg_msg_stage_seconds(msg, "rasterization", &sr));
+    CHECK(lg_msg_quality(msg, "seconds", &sq));
     CHECK(lg_graph_retained_bytes(graph, &bytes));
-    printf("| %s | %d | %d | %.2f | %.2f / %.2f / %.2f | %.2f | %.2f / %.2f / %.2f | %.2f | %.2f |\n", name, iterations,
-           points, t1 - t0, sp, se, sa, t2 - t1, sl, sd, sr, t2 - t0, (double)bytes / iterations / 1e6);
+    printf("| %s | %d | %d | %.2f | %.2f / %.2f / %.2f | %.2f | %.2f / %.2f / %.2f | %.2f | %.2f | %.2f |\n", name,
+           iterations, points, t1 - t0, sp, se, sa, t2 - t1, sl, sd, sr, sq, t2 - t0, (double)bytes / iterations / 1e6);
     fflush(stdout);
     if (ply) CHECK(lg_graph_write_ply(graph, NULL, 0, ply));
     lg_msg_release(msg);
@@ -75,8 +76,8 @@ int main(int argc, char** argv) {
     snprintf(ply, sizeof ply, "%s/cloud_graph.ply", out);
 
     printf("| volume | iterations | points | create-graph s | CPU s: points / edges / paths | bake s | "
-           "CPU s: lighting / diffusion / raster | total s | retained MB per iteration |\n");
-    printf("|---|---|---|---|---|---|---|---|---|\n");
+           "CPU s: lighting / diffusion / raster | probes s | total s | retained MB per iteration |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
     run(ctx, "procedural cloud 128^3", cloud_scene, 25, 750, ply);
     run(ctx, "procedural cloud 128^3", cloud_scene, 100, 750, NULL);
     run(ctx, "procedural cloud 128^3", cloud_scene, 10, 3000, NULL);

@@ -71,7 +71,7 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("cloud7", size(320, 180), cloud7, 1024, True),
         Case("plume_sun", size(216, 288), plume_sun, 512, True),
         Case("fire_sun", size(216, 288), fire_sun, 512, True),
-        Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 1024, True),
+        Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 256, True),
     ]}
 
 
