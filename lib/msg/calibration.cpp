@@ -51,6 +51,9 @@ double ProbeSet::msToSingle() const {
 namespace {
 
 constexpr uint64_t kProbeSalt = 0x70726f6265ULL;  // "probe"
+// Draws per probe before it is given up: an accepted position keeps the exact distribution
+// whatever the cap, which only bounds the cost where almost nothing is visible (opaque media).
+constexpr int kPlacementAttempts = 256;
 
 // Largest raw value of the grid's active voxels and tiles.
 float maxActiveValue(const openvdb::FloatGrid& grid) {
@@ -72,7 +75,7 @@ public:
     // by visibility; false when none was accepted within the attempts.
     bool drawPosition(RandomStream& rng, Vec3& out) {
         if (densityMax_ <= 0) return false;
-        for (int attempt = 0; attempt < 4096; ++attempt) {
+        for (int attempt = 0; attempt < kPlacementAttempts; ++attempt) {
             const openvdb::Vec3d index = region_.draw(rng);
             const float rho = walk_.medium()(density_.sample(index));
             if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
