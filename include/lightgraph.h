@@ -436,11 +436,13 @@ LG_API lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene
                                       const lg_params* params, lg_msg** out);
 
 /* What an MSG lookup returns at a world point x, for the scene the MSG belongs to:
- *  LG_MSG_RAW       M(x): the grid's diffused light, trilinear (an irradiance-like quantity,
- *                   albedo-weighted once, before the phase function).
+ *  LG_MSG_RAW       M(x): the grid's value, trilinear: with calibration (the default since 0.2)
+ *                   the multiply scattered fluence the probes measured, before the density
+ *                   response; without, the graph's diffused light (albedo-weighted once).
  *  LG_MSG_RADIANCE  the multiple-scattering source radiance S(x) = M(x) · albedo · scatter_tint ·
- *                   1/(4π) · clamp(ρ(x), 0, 1)^scatter_mask_power · scatter_scale, with ρ the scaled,
- *                   clamped density. lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
+ *                   1/(4π) · clamp(ρ(x), 0, 1)^scatter_mask_power · g(ρ(x)) · scatter_scale, with ρ
+ *                   the scaled, clamped density and g the density response
+ *                   (lg_msg_density_response; 1 without calibration). lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
  *                   like an emitter of radiance S: use it where a host weights sources so.
  *  LG_MSG_EMISSION  the same as an emission coefficient per world length, σ_t(x) · S(x), for
  *                   hosts whose volume emission is per unit length (e.g. Cycles).
@@ -503,8 +505,10 @@ typedef struct lg_aov_buffer {
 
 /* Renders the pixels [x0, x0+tile_width) x [y0, y0+tile_height) of a width x height image
  * (row 0 at the top) into the given AOV buffers; only the AOVs listed are computed. `msg`
- * (NULL: no multiple scattering) adds its source radiance (LG_MSG_RADIANCE) along camera rays. Parameters (scope "render"): samples, seed, primary_step,
- * shadow_step (voxels), cutoff ... params may be NULL. The result is bit-identical for any
+ * (NULL: no multiple scattering) adds its source radiance (LG_MSG_RADIANCE) along camera rays,
+ * or with ms_bounces = b > 0 traces b scattering bounces from one point per camera sample and
+ * then reads the MSG (noisier, closer to a path tracer as b grows). Parameters (scope "render"):
+ * samples, seed, primary_step, shadow_step (voxels), cutoff, ms_bounces ... params may be NULL. The result is bit-identical for any
  * tiling, tile order and thread count. Thread-safe: tiles may be rendered concurrently.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL scene/camera/buffer data, zero or absurd image
  *   size, tile outside the image, duplicate AOV, stride too small, bad parameter);
