@@ -85,6 +85,7 @@ static void all_stages_finite(lg_scene* s, const lg_camera* c, int iterations, i
     lg_params_destroy(p);
     p = test_params();
     LG_CHECK(lg_params_set_int(p, "points_per_kernel", per_kernel));
+    LG_CHECK(lg_params_set_int(p, "probes", 1024)); /* the calibration runs at every extreme, cheaply */
     LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &m));
     lg_params_destroy(p);
     render_is_finite(s, c, m, NULL);
