@@ -16,6 +16,7 @@
 #include "core/rng.h"
 #include "graph/point_grid.h"
 #include "msg/msg_grid.h"
+#include "scene/medium_walk.h"
 #include "volume/march.h"
 
 namespace lg {
@@ -110,14 +111,9 @@ private:
                                      ? index
                                      : scene_.volume->grids().emission->transform().worldToIndex(toVdb(p));
         const Rgb j = shading_.emission(emission_->sample(e));
-        if (shading_.emissionIsRadiance) return j * float(4 * kPi);  // already a radiance
+        if (shading_.emissionIsRadiance) return emittedFluence(shading_, j, 0);  // already a radiance
         const float rho = std::max(graph_.scatterDensity(shading_, density_.sample(index)), graph_.scatterDensityMin);
-        Rgb out;
-        for (int c = 0; c < 3; ++c) {
-            const float sigma = shading_.extinction[c] * rho;
-            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
-        }
-        return out;
+        return emittedFluence(shading_, j, rho);
     }
 
     const Scene& scene_;

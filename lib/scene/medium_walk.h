@@ -26,6 +26,18 @@ inline Vec3 uniformSphereDirection(RandomStream& rng) {
     return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
+// The fluence of emission j met in a medium of density rho: an emitter of j per length glows with
+// radiance j/σ_t, from every direction 4π j/σ_t; with emission_model "opacity" j is a radiance.
+inline Rgb emittedFluence(const Shading& shading, const Rgb& j, float rho) {
+    if (shading.emissionIsRadiance) return j * float(4 * kPi);
+    Rgb out;
+    for (int c = 0; c < 3; ++c) {
+        const float sigma = shading.extinction[c] * rho;
+        out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
+    }
+    return out;
+}
+
 class MediumWalk {
 public:
     // `step` in density voxels, of free flights and shadow rays; shadow rays continue by Russian
@@ -134,20 +146,13 @@ private:
         return false;
     }
 
-    // 4π j/σ_t: the fluence estimate of emission met at a collision (as the bake's vertex light).
+    // The fluence estimate of emission met at a collision (as the bake's vertex light).
     Rgb emitted(const Vec3& p, float rho) const {
         if (!emission_) return Rgb();
         const auto& grids = scene_.volume->grids();
         const openvdb::Vec3d e = grids.emissionSharesIndexSpace ? map_.position(p)
                                                                 : grids.emission->transform().worldToIndex(toVdb(p));
-        const Rgb j = shading_.emission(emission_->sample(e));
-        if (shading_.emissionIsRadiance) return j * float(4 * kPi);
-        Rgb out;
-        for (int c = 0; c < 3; ++c) {
-            const float sigma = shading_.extinction[c] * rho;
-            out[c] = sigma > 0 ? float(4 * kPi) * j[c] / sigma : 0.0f;
-        }
-        return out;
+        return emittedFluence(shading_, shading_.emission(emission_->sample(e)), rho);
     }
 
     const Scene& scene_;
