@@ -332,11 +332,19 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         }
     }
 
-    // Kernel radius: a ball that holds kernelProbes of the probes on average over the active region.
+    // Kernel radius: a ball that holds kernelProbes of the probes on average over the active
+    // region, and no less than an MSG voxel (a finer correction than the grid can hold is noise)
+    // unless that ball would hold over kMaxBallProbes times as many: the sums cost n x (probes in
+    // the ball), quadratic in n on a volume a few MSG voxels wide.
+    constexpr double kMaxBallProbes = 8;
     const double voxel = lights.volume->voxelSize();
     const double activeVolume = double(lights.volume->activeVoxels()) * voxel * voxel * voxel;
-    const double ball = activeVolume * double(settings.kernelProbes) / double(n);
-    const double radius = std::max(std::cbrt(3 * ball / (4 * kPi)), grid.grid->voxelSize().x());
+    const auto ballRadius = [&](double probesInBall) {
+        return std::cbrt(3 * activeVolume * probesInBall / double(n) / (4 * kPi));
+    };
+    const double kernel = double(settings.kernelProbes);
+    const double radius = std::max(ballRadius(kernel),
+                                   std::min(grid.grid->voxelSize().x(), ballRadius(kMaxBallProbes * kernel)));
 
     // The field in space and the response in density, fitted in turn: each absorbs what the
     // other leaves of the ratio between the probes and the lookup.

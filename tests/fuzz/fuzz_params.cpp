@@ -92,6 +92,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     lg_params_set_int(small, "points", 8);
     lg_graph* graph = nullptr;
     lg_graph_create(context, scene, small, &graph);
+    // Likewise the bake's path-traced probes (their range is tested in tests/c): a few hundred.
+    lg_params_set_int(params, "probes", 16 + in.byte() * 2);
     lg_msg* msg = nullptr;
     if (graph && lg_msg_bake(context, graph, scene, params, &msg) == LG_OK) lg_msg_release(msg);
     lg_graph_release(graph);
