@@ -74,6 +74,7 @@ add_library(lightgraph_objects OBJECT
   lib/msg/calibration.cpp
   lib/msg/msg_io.cpp
   lib/render/integrator.cpp
+  lib/render/light_cache.cpp
   lib/render/settings.cpp
   lib/render/tile.cpp
   lib/image/image_io.cpp

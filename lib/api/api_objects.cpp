@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "render/light_cache.h"
 #include "api/handles.h"
 #include "core/math.h"
 #include "image/image_io.h"
@@ -267,6 +268,7 @@ lg_status lg_scene_create(lg_context* context, lg_volume* volume, lg_light* cons
         auto scene = std::make_shared<lg::Scene>();
         scene->volume = volume->volume;
         scene->shading = lg::Shading::fromParams(reader);
+        scene->lightCaches = std::make_shared<lg::LightCacheStore>();
         for (size_t i = 0; i < light_count; ++i) {
             if (!lights[i]) lg::fail(Status::InvalidArgument, "lights[" + std::to_string(i) + "] is NULL");
             if (!lights[i]->light->isBlack()) scene->lights.push_back(lights[i]->light);

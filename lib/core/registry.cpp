@@ -196,6 +196,16 @@ std::vector<ParamSpec> buildRegistry() {
                    "Step of camera rays, in density voxels."),
         floatParam("render", "shadow_step", 3.0, 0.01, 1e4, false,
                    "Step of shadow rays, in density voxels."),
+        stringParam("render", "shadow_cache", "on",
+                    "on: shadow rays are read from light caches built once per scene (a deep-shadow "
+                    "volume per distant or point light, a coarse lattice of shadowed sky light per "
+                    "environment light); off: marched at every step (exact, for references)."),
+        intParam("render", "shadow_cache_resolution", 256, 8, 4096,
+                 "Most shadow-cache nodes along the density's longest axis (never finer than its voxels)."),
+        intParam("render", "environment_cache_resolution", 32, 4, 1024,
+                 "Most environment-cache nodes along the density's longest axis."),
+        intParam("render", "environment_cache_samples", 64, 1, 65536,
+                 "Directions each environment-cache node gathers (importance-sampled by the light)."),
         floatParam("render", "cutoff", 0.005, 0, 0.5, false,
                    "Transmittance below which a ray continues only by Russian roulette "
                    "(unbiased early termination); 0 disables termination."),

@@ -6,6 +6,7 @@
 
 #include "msg/msg_grid.h"
 #include "render/bounces.h"
+#include "render/light_cache.h"
 #include "volume/march.h"
 
 namespace lg {
@@ -19,6 +20,7 @@ struct LightEntry {
     bool fixedDirection;  // distant light: same direction everywhere
     Vec3 toLight;
     openvdb::Vec3d indexPerWorld;
+    const LightCache* cache;  // null: shadow rays are marched
 };
 
 }  // namespace
@@ -40,7 +42,7 @@ struct Integrator::State {
     double primaryStep;  // world units
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
 
-    State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg)
+    State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg, const LightCaches* caches)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
           primarySpans(s.emits() && n.emission && s.volume->grids().renderSpans
                            ? s.volume->grids().renderSpans.get()
@@ -59,8 +61,9 @@ struct Integrator::State {
         primaryStep = rs.primaryStep * s.volume->voxelSize();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         if (needs.lights) {
-            for (const auto& light : s.lights) {
-                LightEntry e{light.get(), light->samples(), false, {}, {}};
+            for (size_t l = 0; l < s.lights.size(); ++l) {
+                const auto& light = s.lights[l];
+                LightEntry e{light.get(), light->samples(), false, {}, {}, caches ? caches->of(l) : nullptr};
                 if (dynamic_cast<const DistantLight*>(light.get())) {
                     e.fixedDirection = true;
                     e.toLight = light->sample({0, 0, 0}, 0, 0).toLight;
@@ -81,6 +84,10 @@ struct Integrator::State {
     Rgb incidentLight(Vec3 world, const openvdb::Vec3d& index, RandomStream& rng) {
         Rgb sum;
         for (const LightEntry& e : lights) {
+            if (e.cache) {
+                sum += cachedLight(e, world, index);
+                continue;
+            }
             Rgb lightSum;
             for (int s = 0; s < e.samples; ++s) {
                 LightSample ls;
@@ -99,6 +106,18 @@ struct Integrator::State {
             sum += lightSum * (1.0f / float(e.samples));
         }
         return sum;
+    }
+
+    // One light's term from its cache: the shadowed sky light as gathered, or the light's own
+    // value (exact at the point) times the cached transmittance.
+    Rgb cachedLight(const LightEntry& e, Vec3 world, const openvdb::Vec3d& index) const {
+        if (e.cache->kind == LightCache::Kind::Environment)
+            return e.cache->incident.sample(index.x(), index.y(), index.z());
+        const LightSample ls = e.light->sample(world, 0, 0);
+        if (!castShadows) return ls.value;
+        const float depth = e.cache->depth.sample(index.x(), index.y(), index.z());
+        const Rgb& sigmaT = shading.extinction;
+        return ls.value * Rgb(std::exp(-sigmaT.r * depth), std::exp(-sigmaT.g * depth), std::exp(-sigmaT.b * depth));
     }
 
     float emissionAt(Vec3 world, const openvdb::Vec3d& index) const {
@@ -178,8 +197,9 @@ struct Integrator::State {
     }
 };
 
-Integrator::Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg)
-    : state_(std::make_unique<State>(scene, settings, needs, msg)) {}
+Integrator::Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg,
+                       const LightCaches* caches)
+    : state_(std::make_unique<State>(scene, settings, needs, msg, caches)) {}
 
 Integrator::~Integrator() = default;
 

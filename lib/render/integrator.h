@@ -28,11 +28,14 @@ struct IntegratorNeeds {
 };
 
 class Msg;
+class LightCaches;
 
 class Integrator {
 public:
-    // `msg` (may be null) supplies multiple scattering; it must outlive the integrator.
-    Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg);
+    // `msg` (may be null) supplies multiple scattering, `caches` (may be null: exact shadow rays)
+    // the lights' transmittance; both must outlive the integrator.
+    Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg,
+               const LightCaches* caches = nullptr);
     ~Integrator();
     Integrator(const Integrator&) = delete;
     Integrator& operator=(const Integrator&) = delete;

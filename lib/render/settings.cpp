@@ -1,5 +1,6 @@
 #include "render/settings.h"
 
+#include "core/error.h"
 #include "core/params.h"
 
 namespace lg {
@@ -12,6 +13,13 @@ RenderSettings RenderSettings::fromParams(const ParamReader& params) {
     s.shadowStep = params.getFloat("shadow_step");
     s.cutoff = float(params.getFloat("cutoff"));
     s.msBounces = int(params.getInt("ms_bounces"));
+    const std::string cache = params.getString("shadow_cache");
+    if (cache != "on" && cache != "off")
+        fail(Status::InvalidArgument, "parameter 'shadow_cache' is '" + cache + "'; expected on or off");
+    s.lightCache.enabled = cache == "on";
+    s.lightCache.resolution = int(params.getInt("shadow_cache_resolution"));
+    s.lightCache.environmentResolution = int(params.getInt("environment_cache_resolution"));
+    s.lightCache.environmentSamples = int(params.getInt("environment_cache_samples"));
     return s;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "core/math.h"
+#include "render/light_cache.h"
 
 namespace lg {
 
@@ -16,6 +17,7 @@ struct RenderSettings {
     double shadowStep = 3;   // in density voxels
     float cutoff = 0.005f;   // transmittance at which Russian roulette starts; 0 = never
     int msBounces = 0;       // traced scattering bounces before the MSG (0: the MSG alone)
+    LightCacheSettings lightCache;  // enabled = false: shadow rays marched at every step
 
     static RenderSettings fromParams(const ParamReader& params);
 };

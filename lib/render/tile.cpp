@@ -5,6 +5,8 @@
 
 #include "core/rng.h"
 #include "render/integrator.h"
+#include "render/light_cache.h"
+#include "scene/scene.h"
 
 namespace lg {
 
@@ -25,13 +27,17 @@ void renderTile(const Context& context, const Scene& scene, const Camera& camera
     needs.lights = targets.wants(Aov::Beauty) || targets.wants(Aov::Single);
     needs.emission = targets.wants(Aov::Beauty) || targets.wants(Aov::Emission);
     needs.multiple = targets.wants(Aov::Beauty) || targets.wants(Aov::Multiple);
+    // Built (or found) before the tile's progress starts: the build reports its own.
+    std::shared_ptr<const LightCaches> caches;
+    if (needs.lights && settings.lightCache.enabled && scene.lightCaches && !scene.lights.empty())
+        caches = scene.lightCaches->get(context, scene, settings.lightCache);
     Progress progress(context, "render", uint64_t(region.height) * uint64_t(region.width));
     constexpr int kChunk = 32;  // pixels between progress reports (and cancellation checks)
     const float invSamples = 1.0f / float(settings.samples);
 
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, region.height), [&](const tbb::blocked_range<int>& rows) {
-            Integrator integrator(scene, settings, needs, msg);
+            Integrator integrator(scene, settings, needs, msg, caches.get());
             for (int row = rows.begin(); row != rows.end(); ++row) {
                 if (progress.cancelled()) return;
                 const int py = region.y0 + row;

@@ -10,11 +10,16 @@
 
 namespace lg {
 
+class LightCacheStore;
+
 struct Scene {
     std::shared_ptr<const Volume> volume;
     Shading shading;
     // Lights that can contribute (black lights are dropped at construction).
     std::vector<std::shared_ptr<const Light>> lights;
+    // What shadow rays would find, built on first use by the renders of this scene (never null
+    // for scenes made by lg_scene_create).
+    std::shared_ptr<LightCacheStore> lightCaches;
     // Emission is modelled only when the volume has an emission grid and shading emits.
     bool emits() const { return shading.emits && volume->hasEmission(); }
 };

@@ -1,5 +1,6 @@
-/* Many host threads on shared immutable objects give exactly the serial result; cancellation
- * stops long calls early and leaves objects usable; the context's memory limit is honoured. */
+/* Many host threads on shared immutable objects give exactly the serial result (also while
+ * they race to build a scene's light caches); cancellation stops long calls early, the light
+ * caches' build among them, and leaves objects usable; the context's memory limit is honoured. */
 #include <pthread.h>
 #include <time.h>
 
@@ -68,6 +69,7 @@ static int teardown(void** state) {
 
 struct worker {
     int index;
+    const lg_scene* scene;
     float* image; /* shared RGBA, W x H */
     float* lookups;
     const float* points;
@@ -81,10 +83,20 @@ static void* work(void* arg) {
     w->status = LG_OK;
     for (y = w->index; y < H && w->status == LG_OK; y += THREADS) {
         lg_aov_buffer b = {LG_AOV_BEAUTY, 0, w->image + (size_t)y * W * 4, 4, 4 * W};
-        w->status = lg_render_tile(ctx, scene, camera, msg, NULL, W, H, 0, y, W, 1, &b, 1);
+        w->status = lg_render_tile(ctx, w->scene, camera, msg, NULL, W, H, 0, y, W, 1, &b, 1);
     }
     if (w->status == LG_OK) w->status = lg_msg_sample_batch(msg, LG_MSG_RADIANCE, 512, w->points, 3, w->lookups, 3);
     return NULL;
+}
+
+/* The scene of setup() again, with no light caches built yet. */
+static lg_scene* fresh_scene(void) {
+    lg_params* p = test_params();
+    lg_scene* s = NULL;
+    LG_CHECK(lg_params_set_float(p, "density_scale", 6));
+    LG_CHECK(lg_scene_create(ctx, cloud, &light, 1, p, &s));
+    lg_params_destroy(p);
+    return s;
 }
 
 static void eight_host_threads_get_the_serial_result(void** state) {
@@ -94,24 +106,30 @@ static void eight_host_threads_get_the_serial_result(void** state) {
     pthread_t threads[THREADS];
     struct worker workers[THREADS];
     lg_aov_buffer b = {LG_AOV_BEAUTY, 0, serial, 4, 4 * W};
-    int i;
+    lg_scene* racing = fresh_scene(); /* its first renders race to build its light caches */
+    int i, round;
     (void)state;
     for (i = 0; i < 512 * 3; ++i) points[i] = -0.9f + 1.8f * (float)((i * 7919) % 1000) / 1000.0f;
     LG_CHECK(lg_render_tile(ctx, scene, camera, msg, NULL, W, H, 0, 0, W, H, &b, 1));
     LG_CHECK(lg_msg_sample_batch(msg, LG_MSG_RADIANCE, 512, points, 3, expected, 3));
-    for (i = 0; i < THREADS; ++i) {
-        workers[i].index = i;
-        workers[i].image = shared;
-        workers[i].lookups = got[i];
-        workers[i].points = points;
-        assert_int_equal(pthread_create(&threads[i], NULL, work, &workers[i]), 0);
+    for (round = 0; round < 2; ++round) {
+        memset(shared, 0, sizeof(float) * W * H * 4);
+        for (i = 0; i < THREADS; ++i) {
+            workers[i].index = i;
+            workers[i].scene = round == 0 ? racing : scene;
+            workers[i].image = shared;
+            workers[i].lookups = got[i];
+            workers[i].points = points;
+            assert_int_equal(pthread_create(&threads[i], NULL, work, &workers[i]), 0);
+        }
+        for (i = 0; i < THREADS; ++i) {
+            pthread_join(threads[i], NULL);
+            if (workers[i].status != LG_OK) fail_msg("thread %d: %s", i, lg_status_string(workers[i].status));
+            assert_memory_equal(got[i], expected, sizeof expected);
+        }
+        assert_memory_equal(shared, serial, sizeof(float) * W * H * 4);
     }
-    for (i = 0; i < THREADS; ++i) {
-        pthread_join(threads[i], NULL);
-        if (workers[i].status != LG_OK) fail_msg("thread %d: %s", i, lg_status_string(workers[i].status));
-        assert_memory_equal(got[i], expected, sizeof expected);
-    }
-    assert_memory_equal(shared, serial, sizeof(float) * W * H * 4);
+    lg_scene_release(racing);
     free(serial);
     free(shared);
 }
@@ -189,6 +207,38 @@ static void check_cancellation(long_call call, const char* what) {
     lg_context_release(c);
 }
 
+/* Cancels a render while it builds the light caches of a fresh scene (stage "light cache"). */
+static int32_t cancel_cache_build(void* user, const char* stage, double fraction) {
+    int* seen = (int*)user;
+    (void)fraction;
+    if (strcmp(stage, "light cache") != 0) return 0;
+    ++*seen;
+    return 1;
+}
+
+static void a_cancelled_light_cache_build_leaves_the_scene_usable(void** state) {
+    lg_context* c = NULL;
+    lg_scene* s = fresh_scene();
+    float* image = (float*)calloc((size_t)W * H * 4, sizeof(float));
+    float* expected = (float*)calloc((size_t)W * H * 4, sizeof(float));
+    lg_aov_buffer b = {LG_AOV_BEAUTY, 0, image, 4, 4 * W};
+    lg_aov_buffer e = {LG_AOV_BEAUTY, 0, expected, 4, 4 * W};
+    int seen = 0;
+    (void)state;
+    LG_CHECK(lg_context_create(&c));
+    LG_CHECK(lg_context_set_progress_callback(c, cancel_cache_build, &seen));
+    assert_int_equal(lg_render_tile(c, s, camera, msg, NULL, W, H, 0, 0, W, H, &b, 1), LG_ERROR_CANCELLED);
+    assert_true(seen > 0);
+    LG_CHECK(lg_context_set_progress_callback(c, NULL, NULL));
+    LG_CHECK(lg_render_tile(c, s, camera, msg, NULL, W, H, 0, 0, W, H, &b, 1)); /* builds them now */
+    LG_CHECK(lg_render_tile(c, scene, camera, msg, NULL, W, H, 0, 0, W, H, &e, 1));
+    assert_memory_equal(image, expected, sizeof(float) * W * H * 4);
+    free(image);
+    free(expected);
+    lg_scene_release(s);
+    lg_context_release(c);
+}
+
 static void long_calls_stop_soon_after_a_cancel(void** state) {
     (void)state;
     check_cancellation(long_render, "render 480x270");
@@ -212,6 +262,22 @@ static void memory_limit_is_honoured(void** state) {
     LG_CHECK(lg_context_set_memory_limit(c, 0));
     LG_CHECK(lg_msg_bake(c, graph, NULL, NULL, &m));
     lg_msg_release(m);
+    { /* the light caches of a fresh scene are planned, and refused by name, before any is built */
+        lg_scene* s = fresh_scene();
+        lg_params* exact = test_params();
+        float pixel[4];
+        lg_aov_buffer b = {LG_AOV_BEAUTY, 0, pixel, 4, 4};
+        LG_CHECK(lg_context_set_memory_limit(c, 50000));
+        LG_EXPECT_ERROR(lg_render_tile(c, s, camera, NULL, NULL, 1, 1, 0, 0, 1, 1, &b, 1), LG_ERROR_INVALID_ARGUMENT,
+                        "light caches");
+        assert_non_null(strstr(lg_last_error(), "shadow_cache = off"));
+        LG_CHECK(lg_params_set_string(exact, "shadow_cache", "off"));
+        LG_CHECK(lg_render_tile(c, s, camera, NULL, exact, 1, 1, 0, 0, 1, 1, &b, 1));
+        lg_params_destroy(exact);
+        LG_CHECK(lg_context_set_memory_limit(c, 0));
+        LG_CHECK(lg_render_tile(c, s, camera, NULL, NULL, 1, 1, 0, 0, 1, 1, &b, 1));
+        lg_scene_release(s);
+    }
     lg_params_destroy(p);
     lg_context_release(c);
 }
@@ -220,6 +286,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(eight_host_threads_get_the_serial_result),
         cmocka_unit_test(long_calls_stop_soon_after_a_cancel),
+        cmocka_unit_test(a_cancelled_light_cache_build_leaves_the_scene_usable),
         cmocka_unit_test(memory_limit_is_honoured),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -1,5 +1,6 @@
 /* Renders simple homogeneous media and compares with closed forms: transmittance, single
- * scattering under distant, point and environment lights. */
+ * scattering under distant, point and environment lights, each through the light caches
+ * (shadow_cache = on, the default) and through exact shadow rays (off). */
 #define LG_TEST_SHARED_CONTEXT
 #include "test_util.h"
 
@@ -41,6 +42,8 @@ static lg_camera* make_top_camera(void) {
     lg_params_destroy(p);
     return camera;
 }
+
+static const char* const shadow_modes[2] = {"on", "off"};
 
 static lg_params* fine_render_params(int samples) {
     lg_params* p = test_params();
@@ -112,17 +115,20 @@ static void single_scattering_of_slab_under_distant_light(void** state) {
     lg_params* params = fine_render_params(16);
     lg_light* overhead = make_distant(0, 0, -1, 2.0);
     lg_light* oblique = make_distant(sin(PI / 3), 0, -cos(PI / 3), 2.0);
-    lg_scene* scene = make_scene(slab, overhead, 0.5, 0.5, 1);
-    double single;
+    int mode;
+    for (mode = 0; mode < 2; ++mode) {
+        lg_scene* scene = make_scene(slab, overhead, 0.5, 0.5, 1);
+        double single;
+        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        render_centre(scene, camera, params, &single, NULL);
+        assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 1.0), 0.005, shadow_modes[mode]);
+        lg_scene_release(scene);
 
-    render_centre(scene, camera, params, &single, NULL);
-    assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 1.0), 0.005, "overhead sun");
-    lg_scene_release(scene);
-
-    scene = make_scene(slab, oblique, 0.5, 0.5, 1);
-    render_centre(scene, camera, params, &single, NULL);
-    assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 0.5), 0.01, "sun at 60 degrees");
-    lg_scene_release(scene);
+        scene = make_scene(slab, oblique, 0.5, 0.5, 1);
+        render_centre(scene, camera, params, &single, NULL);
+        assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 0.5), 0.01, shadow_modes[mode]);
+        lg_scene_release(scene);
+    }
 
     lg_light_release(oblique);
     lg_light_release(overhead);
@@ -141,23 +147,26 @@ static void point_light_falls_off_with_inverse_square(void** state) {
     lg_camera* camera = make_top_camera();
     lg_params* params = fine_render_params(8);
     double near_value, far_value, d;
-    int i;
-    for (i = 0; i < 2; ++i) {
-        lg_params* p = test_params();
-        lg_light* light = NULL;
-        lg_scene* scene;
-        d = i == 0 ? 4.0 : 8.0;
-        LG_CHECK(lg_params_set_float3(p, "position", 0, 0, 1.0 / 32 + d));
-        LG_CHECK(lg_params_set_float(p, "intensity", 50));
-        LG_CHECK(lg_light_create(ctx, "point", p, &light));
-        lg_params_destroy(p);
-        scene = make_scene(slab, light, 1.6, 1.6, 1); /* tau = 3.2 * 1/16 = 0.2 */
-        render_centre(scene, camera, params, i == 0 ? &near_value : &far_value, NULL);
-        lg_scene_release(scene);
-        lg_light_release(light);
+    int i, mode;
+    for (mode = 0; mode < 2; ++mode) {
+        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        for (i = 0; i < 2; ++i) {
+            lg_params* p = test_params();
+            lg_light* light = NULL;
+            lg_scene* scene;
+            d = i == 0 ? 4.0 : 8.0;
+            LG_CHECK(lg_params_set_float3(p, "position", 0, 0, 1.0 / 32 + d));
+            LG_CHECK(lg_params_set_float(p, "intensity", 50));
+            LG_CHECK(lg_light_create(ctx, "point", p, &light));
+            lg_params_destroy(p);
+            scene = make_scene(slab, light, 1.6, 1.6, 1); /* tau = 3.2 * 1/16 = 0.2 */
+            render_centre(scene, camera, params, i == 0 ? &near_value : &far_value, NULL);
+            lg_scene_release(scene);
+            lg_light_release(light);
+        }
+        assert_close(near_value / far_value, 4.0, 0.01, "ratio for distances 4 and 8");
+        assert_close(near_value, slab_single_scattering(0.5, 50 / 16.0, 0.2, 1.0), 0.01, "absolute value at d = 4");
     }
-    assert_close(near_value / far_value, 4.0, 0.01, "ratio for distances 4 and 8");
-    assert_close(near_value, slab_single_scattering(0.5, 50 / 16.0, 0.2, 1.0), 0.01, "absolute value at d = 4");
     lg_params_destroy(params);
     lg_camera_release(camera);
     lg_volume_release(slab);
@@ -227,6 +236,39 @@ static void environment_light_without_shadows(void** state) {
     lg_volume_release(slab);
 }
 
+/* A constant sky over the shadowed slab seen from above: single scattering through the
+ * environment cache against exact shadow rays with many samples (no closed form: the slab is
+ * finite), and both against the unshadowed value they must stay below. */
+static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
+    (void)state;
+    lg_volume* slab = make_slab(1, 1);
+    lg_camera* camera = make_top_camera();
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    lg_scene* scene;
+    double values[2];
+    int mode;
+    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
+    LG_CHECK(lg_params_set_int(p, "samples", 64));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    lg_params_destroy(p);
+    scene = make_scene(slab, sky, 0.5, 0.5, 1);
+    for (mode = 0; mode < 2; ++mode) {
+        lg_params* params = fine_render_params(16);
+        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        render_centre(scene, camera, params, &values[mode], NULL);
+        lg_params_destroy(params);
+    }
+    print_message("shadowed sky: cached %.5f, exact %.5f (unshadowed %.5f)\n", values[0], values[1],
+                  0.5 * (1 - exp(-1.0)) * 0.8);
+    assert_true(values[1] < 0.8 * 0.5 * (1 - exp(-1.0)));
+    assert_close(values[0], values[1], 0.01, "cached against exact");
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
 /* Scattering colour acts per channel; a zero channel of scattering scatters nothing. */
 static void channels_are_independent(void** state) {
     (void)state;
@@ -259,6 +301,7 @@ int main(void) {
         cmocka_unit_test(single_scattering_of_slab_under_distant_light),
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
         cmocka_unit_test(environment_light_without_shadows),
+        cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),
         cmocka_unit_test(channels_are_independent),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);

@@ -272,6 +272,14 @@ static void invalid_render_calls_are_refused(void** state) {
     LG_CHECK(lg_params_set_int(p, "samples", 0));
     LG_EXPECT_ERROR(lg_render_tile(ctx, scene, camera, NULL, p, 8, 8, 0, 0, 8, 8, b, 1), LG_ERROR_INVALID_ARGUMENT, "'samples'");
     LG_CHECK(lg_params_set_int(p, "samples", 1));
+    LG_CHECK(lg_params_set_string(p, "shadow_cache", "sometimes"));
+    LG_EXPECT_ERROR(lg_render_tile(ctx, scene, camera, NULL, p, 8, 8, 0, 0, 8, 8, b, 1), LG_ERROR_INVALID_ARGUMENT,
+                    "'shadow_cache' is 'sometimes'; expected on or off");
+    LG_CHECK(lg_params_set_string(p, "shadow_cache", "on"));
+    LG_CHECK(lg_params_set_int(p, "shadow_cache_resolution", 2));
+    LG_EXPECT_ERROR(lg_render_tile(ctx, scene, camera, NULL, p, 8, 8, 0, 0, 8, 8, b, 1), LG_ERROR_INVALID_ARGUMENT,
+                    "'shadow_cache_resolution'");
+    LG_CHECK(lg_params_set_int(p, "shadow_cache_resolution", 256));
     LG_CHECK(lg_params_set_float(p, "primary_step", 0));
     LG_EXPECT_ERROR(lg_render_tile(ctx, scene, camera, NULL, p, 8, 8, 0, 0, 8, 8, b, 1), LG_ERROR_INVALID_ARGUMENT, "'primary_step'");
     LG_CHECK(lg_params_unset(p, "primary_step"));

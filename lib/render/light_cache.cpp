@@ -1,0 +1,340 @@
+#include "render/light_cache.h"
+
+#include <chrono>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/context.h"
+#include "core/error.h"
+#include "scene/scene.h"
+#include "volume/march.h"
+
+namespace lg {
+
+namespace {
+
+// Cache slabs a distant light's sweep marches exactly before it reads the depth found upstream:
+// each read is a bilinear interpolation, which blurs; fewer reads, less blur, more samples.
+constexpr int kSweepSlabs = 8;
+// Density samples per density voxel along the cache's own marches (midpoint rule, no jitter:
+// the caches are deterministic and noise-free).
+constexpr double kSamplesPerVoxel = 1.0;
+// An environment direction stops once its transmittance at the smallest extinction is below this.
+constexpr double kEnvironmentCutoff = 1e-4;
+// Index-space step of the environment cache's marches, in density voxels.
+constexpr double kEnvironmentStep = 2.0;
+
+// A lattice over the density's support (active voxels dilated by one, plus a voxel of margin, so
+// that the border nodes see no density) with at most `resolution` nodes along its longest axis.
+struct LatticeShape {
+    double lo[3];
+    double spacing;
+    int dims[3];
+    size_t nodes() const { return size_t(dims[0]) * size_t(dims[1]) * size_t(dims[2]); }
+};
+
+LatticeShape shapeOver(const openvdb::FloatGrid& density, int resolution) {
+    const openvdb::CoordBBox box = density.evalActiveVoxelBoundingBox();
+    double lo[3], hi[3], extent = 0;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = double(box.min()[a]) - 2;
+        hi[a] = double(box.max()[a]) + 2;
+        extent = std::max(extent, hi[a] - lo[a]);
+    }
+    LatticeShape s;
+    s.spacing = std::max(1.0, extent / double(std::max(resolution - 1, 1)));
+    for (int a = 0; a < 3; ++a) {
+        s.lo[a] = lo[a];
+        s.dims[a] = std::max(2, int(std::ceil((hi[a] - lo[a]) / s.spacing)) + 1);
+    }
+    return s;
+}
+
+// Nodes whose trilinear support (the cells around them) holds a voxel of the dilated density
+// mask: the only ones a lookup at a point with density reads.
+std::vector<uint8_t> nodesNearDensity(const openvdb::BoolGrid& mask, const LatticeShape& s) {
+    std::vector<uint8_t> near(s.nodes(), 0);
+    const auto mark = [&](const openvdb::CoordBBox& b) {
+        int from[3], to[3];
+        for (int a = 0; a < 3; ++a) {
+            from[a] = std::max(0, int(std::floor((b.min()[a] - s.lo[a]) / s.spacing)));
+            to[a] = std::min(s.dims[a] - 1, int(std::ceil((b.max()[a] - s.lo[a]) / s.spacing)));
+        }
+        for (int k = from[2]; k <= to[2]; ++k)
+            for (int j = from[1]; j <= to[1]; ++j)
+                for (int i = from[0]; i <= to[0]; ++i) near[(size_t(k) * s.dims[1] + j) * s.dims[0] + i] = 1;
+    };
+    for (auto it = mask.cbeginValueOn(); it; ++it) {
+        openvdb::CoordBBox b;
+        it.getBoundingBox(b);
+        mark(b);
+    }
+    return near;
+}
+
+// Where the ray p + d t (index space) leaves the box [lo, hi]: the largest t, or 0 when outside.
+double exitDistance(const double p[3], const openvdb::Vec3d& d, const double lo[3], const double hi[3]) {
+    double tExit = kFarDistance;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] > 0) tExit = std::min(tExit, (hi[a] - p[a]) / d[a]);
+        else if (d[a] < 0) tExit = std::min(tExit, (lo[a] - p[a]) / d[a]);
+        else if (p[a] < lo[a] || p[a] > hi[a]) return 0;
+    }
+    return std::max(tExit, 0.0);
+}
+
+// World length x shadow density along p + d t (index space, t in index units) for t in
+// [0, length], by the midpoint rule; `worldPerIndex` converts lengths. Stops early (returning
+// what it has) once the depth passes `stopDepth`.
+double marchDepth(GridSampler& density, const DensityMapping& mapping, const double p[3], const openvdb::Vec3d& d,
+                  double length, double step, double worldPerIndex, double stopDepth = kFarDistance) {
+    if (!(length > 0)) return 0;
+    const int n = std::max(1, int(std::ceil(length / step)));
+    const double h = length / n;
+    double depth = 0;
+    for (int s = 0; s < n && depth < stopDepth; ++s) {
+        const double t = (s + 0.5) * h;
+        const float rho = mapping(density.sample(openvdb::Vec3d(p[0] + d[0] * t, p[1] + d[1] * t, p[2] + d[2] * t)));
+        depth += double(rho) * h * worldPerIndex;
+    }
+    return depth;
+}
+
+class Builder {
+public:
+    Builder(const Context& context, const Scene& scene, const LightCacheSettings& settings, Progress& progress)
+        : context_(context), scene_(scene), settings_(settings), progress_(progress),
+          grids_(scene.volume->grids()), map_(*grids_.density),
+          mapping_{scene.shading.densityScale * scene.shading.shadowDensityScale, scene.shading.densityMax} {}
+
+    // A distant light: slabs swept from the light's side along the dominant index axis of its
+    // direction; each node marches kSweepSlabs slabs exactly, then reads the depth upstream.
+    void sweepDistant(Lattice<float>& depth, Vec3 toLight) {
+        openvdb::Vec3d d = map_.direction(toLight);
+        d.normalize();
+        int a = 0;
+        for (int c = 1; c < 3; ++c)
+            if (std::fabs(d[c]) > std::fabs(d[a])) a = c;
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        const int na = depth.dim(a);
+        const int upstream = d[a] > 0 ? 1 : -1;
+        const double h = depth.spacing();
+        for (int step = 0; step < na; ++step) {
+            if (progress_.cancelled()) return;
+            const int slab = upstream > 0 ? na - 1 - step : step;
+            const int remaining = upstream > 0 ? na - 1 - slab : slab;
+            const int k = std::min(kSweepSlabs, remaining);
+            const double length = k * h / std::fabs(d[a]);  // index units
+            const int target = slab + upstream * k;
+            context_.run([&] {
+                tbb::parallel_for(tbb::blocked_range<int>(0, depth.dim(c)), [&](const tbb::blocked_range<int>& rows) {
+                    GridSampler density(*grids_.density);
+                    for (int jc = rows.begin(); jc != rows.end(); ++jc) {
+                        for (int jb = 0; jb < depth.dim(b); ++jb) {
+                            int node[3];
+                            node[a] = slab;
+                            node[b] = jb;
+                            node[c] = jc;
+                            double p[3];
+                            depth.node(node[0], node[1], node[2], p);
+                            float value = 0;
+                            if (k > 0) {
+                                value = float(marchDepth(density, mapping_, p, d, length, 1.0 / kSamplesPerVoxel,
+                                                         map_.worldPerIndex));
+                                value += upstreamDepth(depth, p, d, length, a, b, c, target);
+                            }
+                            depth.at(node[0], node[1], node[2]) = value;
+                        }
+                    }
+                });
+            });
+            progress_.advance(uint64_t(depth.dim(b)) * uint64_t(depth.dim(c)));
+        }
+    }
+
+    // A point light: every node near the density marches to the light (clipped to the lattice).
+    void marchPoint(Lattice<float>& depth, const Light& light, const std::vector<uint8_t>& near) {
+        const auto& xform = grids_.density->transform();
+        double hi[3], lo[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = depth.lo(a);
+            hi[a] = depth.lo(a) + depth.spacing() * (depth.dim(a) - 1);
+        }
+        forEachNode(depth.dim(0), depth.dim(1), depth.dim(2), [&](GridSampler& density, int i, int j, int k) {
+            if (!near[depth.offset(i, j, k)]) return;
+            double p[3];
+            depth.node(i, j, k, p);
+            const openvdb::Vec3d world = xform.indexToWorld(openvdb::Vec3d(p[0], p[1], p[2]));
+            const LightSample ls = light.sample(Vec3(world.x(), world.y(), world.z()), 0, 0);
+            openvdb::Vec3d d = map_.direction(ls.toLight);
+            const double indexPerWorld = d.length();
+            d /= indexPerWorld;
+            const double length = std::min(ls.distance * indexPerWorld, exitDistance(p, d, lo, hi));
+            depth.at(i, j, k) = float(marchDepth(density, mapping_, p, d, length, 1.0 / kSamplesPerVoxel,
+                                                 map_.worldPerIndex));
+        });
+    }
+
+    // An environment light: every node near the density gathers a fixed set of directions
+    // (importance-sampled by the light through a 2D Fibonacci lattice) and their transmittance.
+    void gatherEnvironment(Lattice<Rgb>& incident, const Light& light, const std::vector<uint8_t>& near) {
+        const auto& xform = grids_.density->transform();
+        const Rgb& sigmaT = scene_.shading.extinction;
+        const float sigmaMin = minPositiveComponent(sigmaT);
+        const double stopDepth = sigmaMin > 0 && std::isfinite(sigmaMin) ? -std::log(kEnvironmentCutoff) / sigmaMin
+                                                                          : kFarDistance;
+        double hi[3], lo[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = incident.lo(a);
+            hi[a] = incident.lo(a) + incident.spacing() * (incident.dim(a) - 1);
+        }
+        const int count = settings_.environmentSamples;
+        const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+        forEachNode(incident.dim(0), incident.dim(1), incident.dim(2), [&](GridSampler& density, int i, int j, int k) {
+            if (!near[incident.offset(i, j, k)]) return;
+            double p[3];
+            incident.node(i, j, k, p);
+            const openvdb::Vec3d w = xform.indexToWorld(openvdb::Vec3d(p[0], p[1], p[2]));
+            const Vec3 world(w.x(), w.y(), w.z());
+            Rgb sum;
+            for (int s = 0; s < count; ++s) {
+                const double u1 = (s + 0.5) / count;
+                const double u2 = std::fmod(s * golden, 1.0);
+                const LightSample ls = light.sample(world, float(u1), float(u2));
+                if (ls.value.isBlack()) continue;
+                openvdb::Vec3d d = map_.direction(ls.toLight);
+                d.normalize();
+                const double length = exitDistance(p, d, lo, hi);
+                const double depth = marchDepth(density, mapping_, p, d, length, kEnvironmentStep,
+                                                map_.worldPerIndex, stopDepth);
+                if (depth >= stopDepth) continue;
+                const float t = float(depth);
+                sum += ls.value * Rgb(std::exp(-sigmaT.r * t), std::exp(-sigmaT.g * t), std::exp(-sigmaT.b * t));
+            }
+            incident.at(i, j, k) = sum * (1.0f / float(count));
+        });
+    }
+
+private:
+    // The depth at the point where the ray from node p reaches slab `target`: bilinear in that
+    // slab, 0 when the ray has left the lattice (no density lies beyond it).
+    static float upstreamDepth(const Lattice<float>& depth, const double p[3], const openvdb::Vec3d& d, double length,
+                               int a, int b, int c, int target) {
+        const double ub = (p[b] + d[b] * length - depth.lo(b)) / depth.spacing();
+        const double uc = (p[c] + d[c] * length - depth.lo(c)) / depth.spacing();
+        if (!(ub >= 0 && uc >= 0 && ub <= depth.dim(b) - 1 && uc <= depth.dim(c) - 1)) return 0;
+        const int ib = std::min(int(ub), depth.dim(b) - 2), ic = std::min(int(uc), depth.dim(c) - 2);
+        const float fb = float(ub - ib), fc = float(uc - ic);
+        int n[3];
+        n[a] = target;
+        const auto at = [&](int db, int dc) {
+            n[b] = ib + db;
+            n[c] = ic + dc;
+            return depth.at(n[0], n[1], n[2]);
+        };
+        return (at(0, 0) * (1 - fb) + at(1, 0) * fb) * (1 - fc) + (at(0, 1) * (1 - fb) + at(1, 1) * fb) * fc;
+    }
+
+    template <typename F>
+    void forEachNode(int nx, int ny, int nz, F&& f) {
+        context_.run([&] {
+            tbb::parallel_for(tbb::blocked_range<int>(0, ny * nz), [&](const tbb::blocked_range<int>& rows) {
+                GridSampler density(*grids_.density);
+                for (int row = rows.begin(); row != rows.end(); ++row) {
+                    if (progress_.cancelled()) return;
+                    for (int i = 0; i < nx; ++i) f(density, i, row % ny, row / ny);
+                    progress_.advance(uint64_t(nx));
+                }
+            });
+        });
+    }
+
+    const Context& context_;
+    const Scene& scene_;
+    const LightCacheSettings& settings_;
+    Progress& progress_;
+    const VolumeGrids& grids_;
+    IndexMap map_;
+    DensityMapping mapping_;
+};
+
+std::string megabytes(double bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f MB", bytes / 1e6);
+    return text;
+}
+
+}  // namespace
+
+std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, const Scene& scene,
+                                                      const LightCacheSettings& settings) {
+    const auto start = std::chrono::steady_clock::now();
+    auto out = std::shared_ptr<LightCaches>(new LightCaches());
+    const VolumeGrids& grids = scene.volume->grids();
+    if (scene.volume->empty() || !grids.densityMask) return out;
+
+    // Plan: one lattice per light, sized before anything is allocated.
+    const LatticeShape shadowShape = shapeOver(*grids.density, settings.resolution);
+    const LatticeShape environmentShape = shapeOver(*grids.density, settings.environmentResolution);
+    double bytes = 0, work = 0;
+    bool needsShadowMask = false, needsEnvironmentMask = false;
+    for (const auto& light : scene.lights) {
+        if (dynamic_cast<const EnvironmentLight*>(light.get())) {
+            bytes += double(environmentShape.nodes()) * (sizeof(Rgb) + 1);
+            work += double(environmentShape.nodes());
+            needsEnvironmentMask = true;
+        } else {
+            bytes += double(shadowShape.nodes()) * sizeof(float);
+            work += double(shadowShape.nodes());
+            needsShadowMask = needsShadowMask || dynamic_cast<const PointLight*>(light.get()) != nullptr;
+        }
+    }
+    if (needsShadowMask) bytes += double(shadowShape.nodes());
+    context.checkMemory(bytes, "the light caches (" + std::to_string(scene.lights.size()) + " lights, " +
+                                   megabytes(bytes) + "; render parameter shadow_cache = off renders without them)");
+
+    Progress progress(context, "light cache", uint64_t(work));
+    Builder builder(context, scene, settings, progress);
+    std::vector<uint8_t> shadowNear, environmentNear;
+    if (needsShadowMask) shadowNear = nodesNearDensity(*grids.densityMask, shadowShape);
+    if (needsEnvironmentMask) environmentNear = nodesNearDensity(*grids.densityMask, environmentShape);
+    for (const auto& light : scene.lights) {
+        auto cache = std::make_unique<LightCache>();
+        if (dynamic_cast<const EnvironmentLight*>(light.get())) {
+            cache->kind = LightCache::Kind::Environment;
+            cache->incident = Lattice<Rgb>(environmentShape.lo, environmentShape.spacing, environmentShape.dims);
+            builder.gatherEnvironment(cache->incident, *light, environmentNear);
+            out->bytes_ += cache->incident.bytes();
+        } else {
+            cache->depth = Lattice<float>(shadowShape.lo, shadowShape.spacing, shadowShape.dims);
+            if (dynamic_cast<const DistantLight*>(light.get()))
+                builder.sweepDistant(cache->depth, light->sample({0, 0, 0}, 0, 0).toLight);
+            else
+                builder.marchPoint(cache->depth, *light, shadowNear);
+            out->bytes_ += cache->depth.bytes();
+        }
+        progress.throwIfCancelled();
+        out->caches_.push_back(std::move(cache));
+    }
+    out->seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char text[160];
+    std::snprintf(text, sizeof text, "light caches: %zu lights, %s, built in %.3f s", scene.lights.size(),
+                  megabytes(double(out->bytes_)).c_str(), out->seconds_);
+    context.log(LogLevel::Info, text);
+    return out;
+}
+
+std::shared_ptr<const LightCaches> LightCacheStore::get(const Context& context, const Scene& scene,
+                                                        const LightCacheSettings& settings) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!caches_ || !(settings_ == settings)) {
+        caches_.reset();  // release the old caches before building others
+        caches_ = LightCaches::build(context, scene, settings);
+        settings_ = settings;
+    }
+    return caches_;
+}
+
+}  // namespace lg
