@@ -16,3 +16,8 @@ add_executable(bench_vdb_layout bench_vdb_layout.cpp ${PROJECT_SOURCE_DIR}/lib/v
 target_include_directories(bench_vdb_layout PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(bench_vdb_layout PRIVATE lightgraph OpenVDB::openvdb TBB::tbb)
 target_compile_options(bench_vdb_layout PRIVATE ${LG_WARNINGS})
+
+# The host emission lookup against OpenVDB's own sampler on the same grid.
+add_executable(bench_lookup bench_lookup.cpp)
+target_link_libraries(bench_lookup PRIVATE lightgraph OpenVDB::openvdb TBB::tbb)
+target_compile_options(bench_lookup PRIVATE ${LG_WARNINGS})

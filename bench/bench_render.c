@@ -1,14 +1,25 @@
-/* Times lg_render_tile on the demo cloud in the configuration bench/render_vs_vdb_render.sh
- * gives vdb_render: one directional light, absorption 0.1 and scattering 1.5 per voxel
- * (density_scale = 1 / voxel size turns our per-world-length units into vdb_render's
- * per-voxel ones), primary step 1 voxel, shadow step 3 voxels, 1 sample per pixel.
- * It also writes the cloud to a VDB file for vdb_render. Prints the best of N runs. */
+/* Times the demo cloud in the configuration bench/render_vs_vdb_render.sh gives vdb_render: one
+ * directional light, absorption 0.1 and scattering 1.5 per voxel (density_scale = 1 / voxel
+ * size turns our per-world-length units into vdb_render's per-voxel ones), primary step 1
+ * voxel, shadow step 3 voxels, 1 sample per pixel. MODE:
+ *   exact  - lg_render_tile of single scattering as vdb_render computes it: shadow rays marched
+ *            at every step (shadow_cache = off), fixed steps (primary_step_max = 1);
+ *   cached - the same render with the defaults: light caches (built before timing), adaptive steps;
+ *   frame  - a whole frame with the defaults: create-graph + bake-MSG + render (caches included).
+ * RESOLUTION is the procedural cloud's (128 by default). It also writes the cloud to a VDB file
+ * for vdb_render. Prints the best of N runs in seconds.
+ * Usage: bench_render VDB WIDTH HEIGHT RUNS [exact|cached|frame] [RESOLUTION] */
+#include <string.h>
+
 #include "bench_util.h"
 
 int main(int argc, char** argv) {
     const char* vdb_path = argc > 1 ? argv[1] : "cloud.vdb";
     const int width = argc > 2 ? atoi(argv[2]) : 480, height = argc > 3 ? atoi(argv[3]) : 270;
     const int runs = argc > 4 ? atoi(argv[4]) : 3;
+    const char* mode = argc > 5 ? argv[5] : "exact";
+    const int resolution = argc > 6 ? atoi(argv[6]) : 128;
+    const int exact = strcmp(mode, "exact") == 0, frame = strcmp(mode, "frame") == 0;
     lg_context* ctx;
     lg_volume* cloud;
     lg_light* sun;
@@ -21,7 +32,10 @@ int main(int argc, char** argv) {
     if (!beauty) return 1;
 
     CHECK(lg_context_create(&ctx));
-    CHECK(lg_volume_create_procedural(ctx, "cloud", NULL, &cloud));
+    CHECK(lg_params_create(&p));
+    CHECK(lg_params_set_int(p, "resolution", resolution));
+    CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
+    CHECK(lg_params_destroy(p));
     CHECK(lg_volume_write(cloud, vdb_path));
     CHECK(lg_volume_voxel_size(cloud, &h));
 
@@ -46,12 +60,33 @@ int main(int argc, char** argv) {
     CHECK(lg_params_create(&p));
     CHECK(lg_params_set_float(p, "primary_step", 1));
     CHECK(lg_params_set_float(p, "shadow_step", 3));
+    if (exact) {
+        CHECK(lg_params_set_string(p, "shadow_cache", "off"));
+        CHECK(lg_params_set_float(p, "primary_step_max", 1));
+    }
     for (r = 0; r < runs; ++r) {
         lg_aov_buffer b = {LG_AOV_BEAUTY, 0, beauty, 4, 4 * (int64_t)width};
-        double t0 = now(), dt;
-        CHECK(lg_render_tile(ctx, scene, camera, NULL, p, width, height, 0, 0, width, height, &b, 1));
+        lg_scene* fresh = NULL; /* a frame builds its scene's light caches; a render finds them */
+        lg_graph* graph = NULL;
+        lg_msg* msg = NULL;
+        double t0, dt;
+        if (!frame && r == 0) CHECK(lg_render_tile(ctx, scene, camera, NULL, p, 1, 1, 0, 0, 1, 1, &b, 1));
+        t0 = now();
+        if (frame) {
+            lg_params* q;
+            CHECK(lg_params_create(&q));
+            CHECK(lg_params_set_float(q, "density_scale", 1.0 / h));
+            CHECK(lg_scene_create(ctx, cloud, &sun, 1, q, &fresh));
+            CHECK(lg_params_destroy(q));
+            CHECK(lg_graph_create(ctx, fresh, NULL, &graph));
+            CHECK(lg_msg_bake(ctx, graph, NULL, NULL, &msg));
+        }
+        CHECK(lg_render_tile(ctx, frame ? fresh : scene, camera, msg, p, width, height, 0, 0, width, height, &b, 1));
         dt = now() - t0;
         if (dt < best) best = dt;
+        lg_msg_release(msg);
+        lg_graph_release(graph);
+        lg_scene_release(fresh);
     }
     CHECK(lg_params_destroy(p));
     printf("%.6f\n", best);

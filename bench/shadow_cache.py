@@ -1,11 +1,15 @@
-"""Light caches against exact shadow rays (issue 15): speed, build cost and single-scattering bias.
+"""The fast path (light caches, adaptive camera steps) against the exact one (issue 15): speed,
+build cost and single-scattering bias.
 
 For every scene of bench/trade (the study and the held-out ones) it renders the single-scattering
-AOV with `shadow_cache=on` and `off`, each twice with independent seeds, and reports
-  - render time of the cached path (caches already built) and of the exact one, as a ratio,
+AOV three ways: the defaults (light caches, adaptive steps), twice with independent seeds; the
+exact path as `shadow_cache=off primary_step_max=1` with the default shadow_step, once, for its
+time; and the exact path converged in its shadow rays (shadow_step 0.5: the default's 3 voxels
+make exp(-σ·depth) of a jittered depth estimate a little too bright), twice. It reports
+  - the render time of the defaults (caches already built) against the exact path's, as a ratio,
   - the caches' build time and size,
-  - the bias of the cached render against the exact one: mean ratio - 1, and the relative RMSE
-    inside the volume (alpha > 0.05) with both renders' own noise removed
+  - the bias of the defaults against the converged exact path: mean ratio - 1, and the relative
+    RMSE inside the volume (alpha > 0.05) with both renders' own noise removed
     (E|c - e|^2 = bias^2 + var(c) + var(e); each variance from the two seeds' halves).
 Then the demo scene (examples/scenes/cloud.json: 960x540, 4 samples, beauty with MS) render only,
 cached / exact. Figures are ratios within one run; the machine is shared.
@@ -29,6 +33,10 @@ import lightgraph as lg
 sys.path.insert(0, str(Path(__file__).resolve().parent / "trade"))
 import held_out  # noqa: E402
 import scenes  # noqa: E402
+
+
+# The exact path: shadow rays marched at every step, fixed camera steps of primary_step.
+EXACT = {"shadow_cache": "off", "primary_step_max": 1.0}
 
 
 def timed(function):
@@ -99,13 +107,16 @@ def main() -> None:
     for name in names:
         case = cases[name]
         scene, camera = case.build(ctx)
-        exact, exact_s = halves(scene, camera, case.size, args.samples, ctx, shadow_cache="off", **settings)
+        w, h = case.size
+        _, exact_s = timed(lambda: lg.render(scene, camera, w, h, aovs=("beauty", "single"), context=ctx,
+                                             samples=args.samples, seed=11, **EXACT))
+        exact, _ = halves(scene, camera, case.size, args.samples, ctx, **EXACT, shadow_step=0.5)
         log.seconds = log.megabytes = 0.0
-        cached, cached_s = halves(scene, camera, case.size, args.samples, ctx, shadow_cache="on", **settings)
+        cached, cached_s = halves(scene, camera, case.size, args.samples, ctx, **settings)
         r = compare(cached, exact)
         # The first cached render built the caches; the second found them.
-        print(f"{name:10} {case.size[0]:>4}x{case.size[1]:<3} {exact_s[1]:8.2f} {cached_s[1]:8.2f} "
-              f"{exact_s[1] / cached_s[1]:7.1f}x {log.seconds:8.3f} {log.megabytes:6.1f} "
+        print(f"{name:10} {case.size[0]:>4}x{case.size[1]:<3} {exact_s:8.2f} {cached_s[1]:8.2f} "
+              f"{exact_s / cached_s[1]:7.1f}x {log.seconds:8.3f} {log.megabytes:6.1f} "
               f"{100 * r['mean']:+7.2f}% {100 * r['rmse_inside']:7.2f}% {100 * r['noise_inside']:6.2f}%", flush=True)
 
     if args.no_demo:
@@ -116,9 +127,8 @@ def main() -> None:
     graph = lg.Graph(scene, iterations=25, context=ctx)
     msg = lg.Msg.bake(graph, context=ctx)
     seconds = {}
-    for mode in ("off", "on", "on"):
-        _, s = timed(lambda: lg.render(scene, camera, 960, 540, msg=msg, context=ctx, samples=4, shadow_cache=mode,
-                                       **settings))
+    for mode, params in (("off", EXACT), ("on", settings), ("on", settings)):
+        _, s = timed(lambda: lg.render(scene, camera, 960, 540, msg=msg, context=ctx, samples=4, **params))
         seconds[mode] = s  # "on" twice: the second finds the caches built
     print(f"demo 960x540 4 spp, render only: exact {seconds['off']:.2f} s, cached {seconds['on']:.2f} s "
           f"({seconds['off'] / seconds['on']:.1f}x); cache build {log.seconds:.3f} s, {log.megabytes:.1f} MB")

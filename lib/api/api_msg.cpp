@@ -290,7 +290,8 @@ lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity, size_
         for (size_t k = 0; k < count; ++k) {
             const float* p = positions + int64_t(k) * position_stride;
             const double x[3] = {p[0], p[1], p[2]};
-            checkFinite(x, ("positions[" + std::to_string(k) + "]").c_str());
+            if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))  // named only on failure
+                checkFinite(x, ("positions[" + std::to_string(k) + "]").c_str());
             const lg::Rgb v = sampler.lookup({x[0], x[1], x[2]}, q);
             float* o = rgb_out + int64_t(k) * rgb_stride;
             o[0] = v.r;

@@ -194,6 +194,12 @@ std::vector<ParamSpec> buildRegistry() {
         intParam("render", "seed", 0, 0, kMaxInt, "Seed of every random decision of the render."),
         floatParam("render", "primary_step", 1.0, 0.01, 1e4, false,
                    "Step of camera rays, in density voxels."),
+        floatParam("render", "primary_step_max", 7.0, 0.01, 7, false,
+                   "Longest step of camera rays, in density voxels: steps grow from primary_step "
+                   "where a coarse bound of the density keeps their optical depth under "
+                   "primary_optical_step. At or below primary_step: fixed steps."),
+        floatParam("render", "primary_optical_step", 0.2, 0.001, 10, false,
+                   "Optical depth an adaptive camera-ray step may reach (by the density's bound)."),
         floatParam("render", "shadow_step", 3.0, 0.01, 1e4, false,
                    "Step of shadow rays, in density voxels."),
         stringParam("render", "shadow_cache", "on",

@@ -8,6 +8,7 @@
 #include "core/math.h"
 #include "msg/msg.h"
 #include "scene/shading.h"
+#include "volume/march.h"
 #include "volume/vdb_access.h"
 
 namespace lg {
@@ -20,14 +21,13 @@ struct MsgGrid {
 class MsgSampler {
 public:
     explicit MsgSampler(const Msg& msg)
-        : msg_(msg), accessor_(msg.grid().grid->getConstAccessor()), inverseVoxel_(1.0 / msg.voxelSize()),
-          density_(*msg.scene().volume->grids().density),
-          densityTransform_(msg.scene().volume->grids().density->transform()),
+        : msg_(msg), grid_(*msg.grid().grid), inverseVoxel_(1.0 / msg.voxelSize()),
+          density_(*msg.scene().volume->grids().density), densityMap_(*msg.scene().volume->grids().density),
           response_(msg.calibration.response) {}
 
     // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
     Rgb raw(const openvdb::Vec3d& world) const {
-        const openvdb::Vec3s v = openvdb::tools::BoxSampler::sample(accessor_, world * inverseVoxel_);
+        const openvdb::Vec3s v = grid_.sample(world * inverseVoxel_);
         return {v.x(), v.y(), v.z()};
     }
 
@@ -36,7 +36,10 @@ public:
     // response, which restore the detail the coarse grid cannot hold.
     Rgb fluence(Rgb raw, float rho) const {
         const Shading& s = msg_.scene().shading;
-        const float mask = s.scatterMaskPower > 0 ? std::pow(std::clamp(rho, 0.0f, 1.0f), s.scatterMaskPower) : 1.0f;
+        const float clamped = std::clamp(rho, 0.0f, 1.0f);
+        const float mask = s.scatterMaskPower == 1.0f ? clamped  // the default, without a pow per lookup
+                           : s.scatterMaskPower > 0   ? std::pow(clamped, s.scatterMaskPower)
+                                                      : 1.0f;
         return raw * (mask * response_(rho));
     }
 
@@ -50,7 +53,7 @@ public:
         const Rgb m = raw(world);
         if (quantity == MsgQuantity::Raw) return m;
         const Shading& s = msg_.scene().shading;
-        const float rho = s.primaryDensity(density_.sample(densityTransform_.worldToIndex(world)));
+        const float rho = s.primaryDensity(density_.sample(densityMap_.position(Vec3(world.x(), world.y(), world.z()))));
         const Rgb source = radiance(m, rho);
         if (quantity == MsgQuantity::Radiance) return source;
         return source * s.extinction * rho;  // emission coefficient per world length
@@ -58,10 +61,10 @@ public:
 
 private:
     const Msg& msg_;
-    openvdb::Vec3SGrid::ConstAccessor accessor_;
+    TrilinearSampler<openvdb::Vec3SGrid> grid_;
     double inverseVoxel_;
     GridSampler density_;
-    const openvdb::math::Transform& densityTransform_;
+    IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
 };
 

@@ -39,7 +39,9 @@ struct Integrator::State {
     std::vector<LightEntry> lights;
     std::unique_ptr<MsgSampler> multiple;  // null: no multiple scattering
     std::unique_ptr<TracedBounces> bounces;  // ms_bounces > 0: traced bounces, then the MSG
-    double primaryStep;  // world units
+    double primaryStep;     // world units: the fixed step, and the adaptive steps' shortest
+    double primaryStepMax;  // world units: the adaptive steps' longest (<= primaryStep: fixed steps)
+    const BrickMajorant* majorant = nullptr;  // non-null: adaptive steps
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
 
     State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg, const LightCaches* caches)
@@ -59,6 +61,10 @@ struct Integrator::State {
         if (msg && n.multiple) multiple = std::make_unique<MsgSampler>(*msg);
         if (multiple && rs.msBounces > 0) bounces = std::make_unique<TracedBounces>(s, rs, *multiple);
         primaryStep = rs.primaryStep * s.volume->voxelSize();
+        primaryStepMax = std::min(rs.primaryStepMax, BrickMajorant::kReach) * s.volume->voxelSize();
+        if (primaryStepMax > primaryStep && grids.majorant && !grids.majorant->empty() &&
+            shading.extinction.maxComponent() > 0)
+            majorant = grids.majorant.get();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
@@ -144,53 +150,88 @@ struct Integrator::State {
         // Shadow rays draw from their own stream: the camera ray's numbers (and so every AOV)
         // stay the same whichever AOVs are requested.
         RandomStream lightRng = rng.split(0x6c69676874ULL);
-        const double step = primaryStep;
-        const double offset = rng.uniform() * step;
+        const double jitter = rng.uniform();
         const Rgb& sigmaT = shading.extinction;
         const Rgb singleWeight = shading.albedo * float(kInv4Pi);  // albedo x isotropic phase
         Rgb T(1.0f);
+        // One step of length h sampled at t: its sources weigh by the exact integral over the
+        // step for constant density (the opacity). False once the ray is done.
+        const auto stepAt = [&](double t, double h) {
+            const openvdb::Vec3d index = indexOrigin + indexPerWorld * t;
+            const float rho = shading.primaryDensity(density.sample(index));
+            if (rho <= 0) {  // radiance-like emission needs an opaque medium to show
+                if (needs.emission && !shading.emissionIsRadiance) {
+                    const Rgb j = shading.emission(emissionAt(eye + dir * t, index));
+                    if (!j.isBlack()) out.emission += T * j * float(h);
+                }
+                return true;
+            }
+            Rgb stepT, weight;  // transmittance over the step; weight of the sources at t
+            for (int c = 0; c < 3; ++c) {
+                const float sigma = sigmaT[c] * rho;
+                stepT[c] = std::exp(-sigma * float(h));
+                weight[c] = -std::expm1(-sigma * float(h));
+            }
+            const Vec3 world = eye + dir * t;
+            if (needs.lights && !lights.empty())
+                out.single += T * weight * singleWeight * incidentLight(world, index, lightRng);
+            if (needs.emission) {
+                // Emission j per unit length weighs by ∫T ds = weight / σ_t ρ; radiance-like by weight.
+                const Rgb j = shading.emission(emissionAt(world, index));
+                if (!j.isBlack()) {
+                    Rgb w = weight;
+                    if (!shading.emissionIsRadiance)
+                        for (int c = 0; c < 3; ++c) w[c] = sigmaT[c] > 0 ? weight[c] / (sigmaT[c] * rho) : float(h);
+                    out.emission += T * w * j;
+                }
+            }
+            if (bounces)
+                reservoir.offer(world, T * weight * shading.albedo * float(kInv4Pi), bounceRng);
+            else if (multiple)
+                out.multiple += T * weight * multiple->radiance(multiple->raw(toVdb(world)), rho);
+            T = T * stepT;
+            if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
+                if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination
+                    T = Rgb();
+                    return false;
+                }
+                T = T * 2.0f;
+            }
+            return T.maxComponent() > 0;  // opaque: nothing further is visible
+        };
         double t0, t1;
-        while (primarySpans.next(t0, t1)) {
-            const double k = std::ceil((t0 - offset) / step);
-            for (double t = offset + std::max(k, 0.0) * step; t <= t1; t += step) {
-                const openvdb::Vec3d index = indexOrigin + indexPerWorld * t;
-                const float rho = shading.primaryDensity(density.sample(index));
-                const Vec3 world = eye + dir * t;
-                Rgb j;
-                if (needs.emission) j = shading.emission(emissionAt(world, index));
-                if (rho <= 0) {  // radiance-like emission needs an opaque medium to show
-                    if (!j.isBlack() && !shading.emissionIsRadiance) out.emission += T * j * float(step);
-                    continue;
-                }
-                // Exact integrals over the step for constant density: ∫T = T (1 - e^-τ) / σ_t ρ,
-                // so in-scattering weighs by T·opacity·albedo and emission j by T·opacity/σ_t ρ.
-                Rgb stepT, opacity, emissionWeight;
-                for (int c = 0; c < 3; ++c) {
-                    const float sigma = sigmaT[c] * rho;
-                    const float tau = sigma * float(step);
-                    stepT[c] = std::exp(-tau);
-                    opacity[c] = -std::expm1(-tau);
-                    emissionWeight[c] = sigma > 0 ? opacity[c] / sigma : float(step);
-                }
-                if (needs.lights && !lights.empty())
-                    out.single += T * opacity * singleWeight * incidentLight(world, index, lightRng);
-                if (!j.isBlack()) out.emission += T * (shading.emissionIsRadiance ? opacity : emissionWeight) * j;
-                if (bounces)
-                    reservoir.offer(world, T * opacity * shading.albedo * float(kInv4Pi), bounceRng);
-                else if (multiple)
-                    out.multiple += T * opacity * multiple->radiance(multiple->raw(toVdb(world)), rho);
-                T = T * stepT;
-                if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
-                    if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination
-                        out.transmittance = Rgb();
+        if (!majorant) {
+            // A fixed jittered lattice of steps along the whole ray.
+            const double step = primaryStep;
+            const double offset = jitter * step;
+            while (primarySpans.next(t0, t1)) {
+                const double k = std::ceil((t0 - offset) / step);
+                for (double t = offset + std::max(k, 0.0) * step; t <= t1; t += step)
+                    if (!stepAt(t, step)) {
+                        out.transmittance = T;
                         return;
                     }
-                    T = T * 2.0f;
-                }
-                if (T.maxComponent() == 0) {  // opaque: nothing further is visible
+            }
+            out.transmittance = T;
+            return;
+        }
+        // Adaptive steps: as long as keeps the optical depth of a step under the target by the
+        // density's brick bound where it starts (a bound within kReach voxels), each sampled at
+        // the ray's jittered fraction of it: an unbiased estimate of ∫ρ on every step.
+        const float sigmaMax = sigmaT.maxComponent();
+        const double opticalStep = settings.primaryOpticalStep;
+        while (primarySpans.next(t0, t1)) {
+            for (double s = t0; s < t1;) {
+                const float bound = shading.primaryDensity(majorant->at(indexOrigin + indexPerWorld * s));
+                double h = primaryStepMax;
+                if (bound > 0) h = std::clamp(opticalStep / (double(sigmaMax) * bound), primaryStep, primaryStepMax);
+                else if (needs.emission) h = primaryStep;  // emission without density: keep its detail
+                h = std::min(h, t1 - s);
+                if (!stepAt(s + jitter * h, h)) {
                     out.transmittance = T;
                     return;
                 }
+                s += h;
             }
         }
         out.transmittance = T;

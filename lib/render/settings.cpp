@@ -10,6 +10,8 @@ RenderSettings RenderSettings::fromParams(const ParamReader& params) {
     s.samples = int(params.getInt("samples"));
     s.seed = uint32_t(params.getInt("seed"));
     s.primaryStep = params.getFloat("primary_step");
+    s.primaryStepMax = params.getFloat("primary_step_max");
+    s.primaryOpticalStep = params.getFloat("primary_optical_step");
     s.shadowStep = params.getFloat("shadow_step");
     s.cutoff = float(params.getFloat("cutoff"));
     s.msBounces = int(params.getInt("ms_bounces"));

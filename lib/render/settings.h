@@ -13,7 +13,9 @@ class ParamReader;
 struct RenderSettings {
     int samples = 1;
     uint32_t seed = 0;
-    double primaryStep = 1;  // in density voxels
+    double primaryStep = 1;  // in density voxels (the adaptive steps' shortest)
+    double primaryStepMax = 7;  // in density voxels; <= primaryStep: fixed steps
+    double primaryOpticalStep = 0.2;  // adaptive steps: the optical depth a step may reach
     double shadowStep = 3;   // in density voxels
     float cutoff = 0.005f;   // transmittance at which Russian roulette starts; 0 = never
     int msBounces = 0;       // traced scattering bounces before the MSG (0: the MSG alone)

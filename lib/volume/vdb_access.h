@@ -10,6 +10,7 @@
 #include <openvdb/tools/RayIntersector.h>
 
 #include "core/math.h"
+#include "volume/majorant.h"
 #include "volume/volume.h"
 
 namespace lg {
@@ -25,6 +26,7 @@ struct VolumeGrids {
     // voxel in all 26 directions), and the same joined with the emission grid's. Null if empty.
     openvdb::BoolGrid::Ptr densityMask, renderMask;
     std::unique_ptr<SpanIntersector> densitySpans, renderSpans;  // shallow-copied per thread
+    std::unique_ptr<BrickMajorant> majorant;  // bound of the raw density for adaptive steps; may be empty
 };
 
 // Walks one ray through the spans of a mask. World distance t maps to the index position
@@ -45,35 +47,41 @@ private:
     double worldPerIndex_ = 1;
 };
 
-// Trilinear lookups in one float grid by index position. One instance per thread.
+// Trilinear lookups in one grid (float or vec3) by index position. One instance per thread.
 // The common case, a stencil inside one leaf brick, reads the brick's buffer directly instead
 // of making eight accessor lookups; anything else goes through OpenVDB's BoxSampler.
-class GridSampler {
+template <typename GridT>
+class TrilinearSampler {
 public:
-    explicit GridSampler(const openvdb::FloatGrid& grid) : accessor_(grid.getConstAccessor()) {}
+    using Value = typename GridT::ValueType;
+    explicit TrilinearSampler(const GridT& grid) : accessor_(grid.getConstAccessor()) {}
 
-    float sample(const openvdb::Vec3d& u) const {
+    Value sample(const openvdb::Vec3d& u) const {
         const openvdb::Coord ijk = openvdb::Coord::floor(u);
-        constexpr int kMask = int(openvdb::FloatTree::LeafNodeType::DIM) - 1;
+        using Leaf = typename GridT::TreeType::LeafNodeType;
+        constexpr int kMask = int(Leaf::DIM) - 1;
         if ((ijk.x() & kMask) != kMask && (ijk.y() & kMask) != kMask && (ijk.z() & kMask) != kMask) {
             if (const auto* leaf = accessor_.probeConstLeaf(ijk)) {
-                using Leaf = openvdb::FloatTree::LeafNodeType;
-                const float* v = leaf->buffer().data();
+                const Value* v = leaf->buffer().data();
                 const openvdb::Index o = Leaf::coordToOffset(ijk);
                 constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
                 const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
-                const auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
-                const float c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
-                const float c10 = lerp(v[o + dx], v[o + dx + dz], fz);
-                const float c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
+                const auto lerp = [](const Value& a, const Value& b, float t) { return a + (b - a) * t; };
+                const Value c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
+                const Value c10 = lerp(v[o + dx], v[o + dx + dz], fz);
+                const Value c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
                 return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
             }
+            // No brick there: the stencil lies in a tile or the background, of one value.
+            return accessor_.getValue(ijk);
         }
         return openvdb::tools::BoxSampler::sample(accessor_, u);
     }
 
 private:
-    openvdb::FloatGrid::ConstAccessor accessor_;
+    typename GridT::ConstAccessor accessor_;
 };
+
+using GridSampler = TrilinearSampler<openvdb::FloatGrid>;
 
 }  // namespace lg

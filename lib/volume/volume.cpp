@@ -104,6 +104,7 @@ std::unique_ptr<VolumeGrids> finishGrids(openvdb::FloatGrid::Ptr density,
         grids->renderMask = grids->densityMask;
     }
     grids->densitySpans = makeSpans(grids->densityMask);
+    grids->majorant = std::make_unique<BrickMajorant>(*grids->density);
     grids->renderSpans = grids->renderMask == grids->densityMask ? nullptr : makeSpans(grids->renderMask);
     return grids;
 }
