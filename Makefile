@@ -30,7 +30,10 @@ install: build
 
 bench: deps build
 	bench/render_vs_vdb_render.sh $(BUILD_DIR)
+	$(BUILD_DIR)/bench/bench_lookup $(BUILD_DIR)
 	bench/multiple_scattering.sh $(BUILD_DIR)
+	scripts/install-python-binding.sh $(BUILD_DIR)
+	.venv/bin/python bench/shadow_cache.py
 
 # The speed-accuracy trade against Mitsuba 3 (docs/trade.md; about 15 minutes, references cached).
 bench-trade: deps build

@@ -90,6 +90,7 @@ def main() -> None:
     parser.add_argument("--scenes", default="")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     parser.add_argument("--no-demo", action="store_true")
+    parser.add_argument("--demo-only", action="store_true")
     args = parser.parse_args()
     settings = held_out.parse_sets(args.set)
 
@@ -101,7 +102,7 @@ def main() -> None:
     ctx.set_log(lambda level, message: logger.info(message), logging.INFO)
 
     cases = held_out.cases(args.scale)
-    names = [n for n in args.scenes.split(",") if n] or list(cases)
+    names = [] if args.demo_only else [n for n in args.scenes.split(",") if n] or list(cases)
     print(f"{'scene':10} {'size':>8} {'exact s':>8} {'cached s':>8} {'speedup':>8} {'build s':>8} {'MB':>6} "
           f"{'mean':>8} {'rmse in':>8} {'noise':>7}")
     for name in names:

@@ -2,9 +2,13 @@
 // the grid is built or sampled: it pulls in OpenVDB.
 #pragma once
 
+#include <memory>
+#include <mutex>
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 
+#include "core/lattice.h"
 #include "core/math.h"
 #include "msg/msg.h"
 #include "scene/shading.h"
@@ -15,19 +19,52 @@ namespace lg {
 
 struct MsgGrid {
     openvdb::Vec3SGrid::Ptr grid;  // uniform voxels of size h_MS, no translation; background 0
+
+    // The grid as a dense lattice over its active box and a voxel of zeros around it: the same
+    // trilinear values without a tree walk or leaf-crossing stencils. Made on the first lookup
+    // (the bake has finished writing the grid by then); null when the box holds more than
+    // kMaxDenseVoxels, where lookups walk the tree.
+    static constexpr double kMaxDenseVoxels = 4 << 20;  // 48 MB of RGB
+    const Lattice<Rgb>* dense() const {
+        std::call_once(denseOnce_, [this] {
+            const openvdb::CoordBBox box = grid->evalActiveVoxelBoundingBox();
+            if (box.empty()) return;
+            const openvdb::Coord lo = box.min().offsetBy(-1), hi = box.max().offsetBy(1);
+            const openvdb::Coord size = hi - lo + openvdb::Coord(1);
+            if (double(size.x()) * size.y() * size.z() > kMaxDenseVoxels) return;
+            const double origin[3] = {double(lo.x()), double(lo.y()), double(lo.z())};
+            const int dims[3] = {size.x(), size.y(), size.z()};
+            auto lattice = std::make_unique<Lattice<Rgb>>(origin, 1.0, dims);
+            const auto accessor = grid->getConstAccessor();
+            for (int k = 0; k < dims[2]; ++k)
+                for (int j = 0; j < dims[1]; ++j)
+                    for (int i = 0; i < dims[0]; ++i) {
+                        const openvdb::Vec3s v = accessor.getValue(lo.offsetBy(i, j, k));
+                        lattice->at(i, j, k) = Rgb(v.x(), v.y(), v.z());
+                    }
+            dense_ = std::move(lattice);
+        });
+        return dense_.get();
+    }
+
+private:
+    mutable std::once_flag denseOnce_;
+    mutable std::unique_ptr<Lattice<Rgb>> dense_;
 };
 
 // Lookups of an MSG at world points, in any MsgQuantity. One instance per thread.
 class MsgSampler {
 public:
     explicit MsgSampler(const Msg& msg)
-        : msg_(msg), grid_(*msg.grid().grid), inverseVoxel_(1.0 / msg.voxelSize()),
+        : msg_(msg), grid_(*msg.grid().grid), dense_(msg.grid().dense()), inverseVoxel_(1.0 / msg.voxelSize()),
           density_(*msg.scene().volume->grids().density), densityMap_(*msg.scene().volume->grids().density),
           response_(msg.calibration.response) {}
 
     // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
     Rgb raw(const openvdb::Vec3d& world) const {
-        const openvdb::Vec3s v = grid_.sample(world * inverseVoxel_);
+        const openvdb::Vec3d index = world * inverseVoxel_;
+        if (dense_) return dense_->sample(index.x(), index.y(), index.z());
+        const openvdb::Vec3s v = grid_.sample(index);
         return {v.x(), v.y(), v.z()};
     }
 
@@ -62,6 +99,7 @@ public:
 private:
     const Msg& msg_;
     TrilinearSampler<openvdb::Vec3SGrid> grid_;
+    const Lattice<Rgb>* dense_;  // null: the tree
     double inverseVoxel_;
     GridSampler density_;
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call

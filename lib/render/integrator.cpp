@@ -43,6 +43,7 @@ struct Integrator::State {
     double primaryStepMax;  // world units: the adaptive steps' longest (<= primaryStep: fixed steps)
     const BrickMajorant* majorant = nullptr;  // non-null: adaptive steps
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
+    bool greyExtinction;  // the same σ_t in every channel: one exponential serves all three
 
     State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg, const LightCaches* caches)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
@@ -66,6 +67,7 @@ struct Integrator::State {
             shading.extinction.maxComponent() > 0)
             majorant = grids.majorant.get();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
+        greyExtinction = shading.extinction.r == shading.extinction.g && shading.extinction.r == shading.extinction.b;
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
@@ -123,6 +125,7 @@ struct Integrator::State {
         if (!castShadows) return ls.value;
         const float depth = e.cache->depth.sample(index.x(), index.y(), index.z());
         const Rgb& sigmaT = shading.extinction;
+        if (greyExtinction) return ls.value * std::exp(-sigmaT.r * depth);
         return ls.value * Rgb(std::exp(-sigmaT.r * depth), std::exp(-sigmaT.g * depth), std::exp(-sigmaT.b * depth));
     }
 
@@ -167,10 +170,16 @@ struct Integrator::State {
                 return true;
             }
             Rgb stepT, weight;  // transmittance over the step; weight of the sources at t
-            for (int c = 0; c < 3; ++c) {
-                const float sigma = sigmaT[c] * rho;
-                stepT[c] = std::exp(-sigma * float(h));
-                weight[c] = -std::expm1(-sigma * float(h));
+            if (greyExtinction) {
+                const float tau = sigmaT.r * rho * float(h);
+                stepT = Rgb(std::exp(-tau));
+                weight = Rgb(-std::expm1(-tau));
+            } else {
+                for (int c = 0; c < 3; ++c) {
+                    const float tau = sigmaT[c] * rho * float(h);
+                    stepT[c] = std::exp(-tau);
+                    weight[c] = -std::expm1(-tau);
+                }
             }
             const Vec3 world = eye + dir * t;
             if (needs.lights && !lights.empty())

@@ -1,6 +1,6 @@
 /* Renders simple homogeneous media and compares with closed forms: transmittance, single
- * scattering under distant, point and environment lights, each through the light caches
- * (shadow_cache = on, the default) and through exact shadow rays (off). */
+ * scattering under distant, point and environment lights, each with the defaults (light caches,
+ * adaptive camera steps) and on the exact path (shadow_cache = off, fixed steps). */
 #define LG_TEST_SHARED_CONTEXT
 #include "test_util.h"
 
@@ -43,7 +43,14 @@ static lg_camera* make_top_camera(void) {
     return camera;
 }
 
-static const char* const shadow_modes[2] = {"on", "off"};
+/* Mode 0: the defaults (light caches, adaptive camera steps); mode 1: the exact path (shadow rays
+ * marched at every step, fixed camera steps). */
+static const char* const shadow_modes[2] = {"defaults", "exact"};
+
+static void set_mode(lg_params* p, int mode) {
+    LG_CHECK(lg_params_set_string(p, "shadow_cache", mode == 0 ? "on" : "off"));
+    LG_CHECK(lg_params_set_float(p, "primary_step_max", mode == 0 ? 7.0 : 0.25));
+}
 
 static lg_params* fine_render_params(int samples) {
     lg_params* p = test_params();
@@ -119,7 +126,7 @@ static void single_scattering_of_slab_under_distant_light(void** state) {
     for (mode = 0; mode < 2; ++mode) {
         lg_scene* scene = make_scene(slab, overhead, 0.5, 0.5, 1);
         double single;
-        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        set_mode(params, mode);
         render_centre(scene, camera, params, &single, NULL);
         assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, 1.0), 0.005, shadow_modes[mode]);
         lg_scene_release(scene);
@@ -149,7 +156,7 @@ static void point_light_falls_off_with_inverse_square(void** state) {
     double near_value, far_value, d;
     int i, mode;
     for (mode = 0; mode < 2; ++mode) {
-        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        set_mode(params, mode);
         for (i = 0; i < 2; ++i) {
             lg_params* p = test_params();
             lg_light* light = NULL;
@@ -255,7 +262,7 @@ static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
     scene = make_scene(slab, sky, 0.5, 0.5, 1);
     for (mode = 0; mode < 2; ++mode) {
         lg_params* params = fine_render_params(16);
-        LG_CHECK(lg_params_set_string(params, "shadow_cache", shadow_modes[mode]));
+        set_mode(params, mode);
         render_centre(scene, camera, params, &values[mode], NULL);
         lg_params_destroy(params);
     }

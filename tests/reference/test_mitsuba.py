@@ -1,5 +1,6 @@
 """Our single-scattering AOV against Mitsuba 3's volpath at max_depth 2 (single scattering only)
-on the same scene, converted by lightgraph.mitsuba. For each scene:
+on the same scene, converted by lightgraph.mitsuba. For each scene and each of our two paths
+(the defaults: light caches and adaptive steps; the exact path: shadow rays at every step):
   - the means agree within 1% (the reference mean is that of two independent seeds);
   - our per-pixel relative RMSE against one reference is no more than the reference's own
     Monte-Carlo noise (the relative RMSE between its two seeds) plus 2%.
@@ -31,21 +32,30 @@ def rel_rmse(image, reference, mask):
     return float(np.sqrt(np.mean((image[mask] - reference[mask]) ** 2)) / np.mean(reference[mask]))
 
 
+# The library's two single-scattering paths: its defaults (light caches, adaptive camera steps)
+# and the exact one (shadow rays marched at every step, fixed steps). Both must meet the targets.
+PATHS = {"defaults": {}, "exact": {"shadow_cache": "off", "primary_step_max": 1.0}}
+
+
 def compare(scene, camera, spp, our_samples=64, **render):
-    ours = lg.render(scene, camera, WIDTH, HEIGHT, aovs=("single", "beauty"), samples=our_samples, **render)
-    single, alpha = ours["single"], ours["beauty"][..., 3]
     ref_a = lgmi.render(scene, camera, WIDTH, HEIGHT, spp=spp, max_depth=2, seed=11)
     ref_b = lgmi.render(scene, camera, WIDTH, HEIGHT, spp=spp, max_depth=2, seed=12)
-    mask = np.broadcast_to((alpha > 0.01)[..., None], single.shape)
-    assert mask.mean() > 0.05, "the volume covers too little of the image for a comparison"
     reference_mean = 0.5 * (ref_a.mean() + ref_b.mean())
-    mean_error = abs(single.mean() / reference_mean - 1)
-    ours_error, reference_noise = rel_rmse(single, ref_a, mask), rel_rmse(ref_b, ref_a, mask)
-    print(f"mean {single.mean():.6g} vs {reference_mean:.6g} ({100 * mean_error:.2f}%), relative RMSE "
-          f"{ours_error:.4f} vs reference noise {reference_noise:.4f}")
-    assert mean_error <= 0.01
-    assert ours_error <= reference_noise + 0.02
-    return single, ref_a
+    out = {}
+    for path, settings in PATHS.items():
+        ours = lg.render(scene, camera, WIDTH, HEIGHT, aovs=("single", "beauty"), samples=our_samples,
+                         **{**render, **settings})
+        single, alpha = ours["single"], ours["beauty"][..., 3]
+        mask = np.broadcast_to((alpha > 0.01)[..., None], single.shape)
+        assert mask.mean() > 0.05, "the volume covers too little of the image for a comparison"
+        mean_error = abs(single.mean() / reference_mean - 1)
+        ours_error, reference_noise = rel_rmse(single, ref_a, mask), rel_rmse(ref_b, ref_a, mask)
+        print(f"{path}: mean {single.mean():.6g} vs {reference_mean:.6g} ({100 * mean_error:.2f}%), relative RMSE "
+              f"{ours_error:.4f} vs reference noise {reference_noise:.4f}")
+        assert mean_error <= 0.01, path
+        assert ours_error <= reference_noise + 0.02, path
+        out[path] = single
+    return out["defaults"], ref_a
 
 
 def test_homogeneous_box_under_a_distant_light():
