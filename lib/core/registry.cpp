@@ -206,9 +206,9 @@ std::vector<ParamSpec> buildRegistry() {
                     "on: shadow rays are read from light caches built once per scene (a deep-shadow "
                     "volume per distant or point light, a coarse lattice of shadowed sky light per "
                     "environment light); off: marched at every step (exact, for references)."),
-        intParam("render", "shadow_cache_resolution", 256, 8, 4096,
+        intParam("render", "shadow_cache_resolution", 256, 8, 1024,
                  "Most shadow-cache nodes along the density's longest axis (never finer than its voxels)."),
-        intParam("render", "environment_cache_resolution", 32, 4, 1024,
+        intParam("render", "environment_cache_resolution", 32, 4, 256,
                  "Most environment-cache nodes along the density's longest axis."),
         intParam("render", "environment_cache_samples", 64, 1, 65536,
                  "Directions each environment-cache node gathers (importance-sampled by the light)."),
