@@ -235,12 +235,13 @@ struct Integrator::State {
                 double h = primaryStepMax;
                 if (bound > 0) h = std::clamp(opticalStep / (double(sigmaMax) * bound), primaryStep, primaryStepMax);
                 else if (needs.emission) h = primaryStep;  // emission without density: keep its detail
-                h = std::min(h, t1 - s);
-                if (!stepAt(s + jitter * h, h)) {
+                const double end = std::min(s + h, t1);
+                if (!(end > s)) break;  // what is left of the span is below the precision of s
+                if (!stepAt(s + jitter * (end - s), end - s)) {
                     out.transmittance = T;
                     return;
                 }
-                s += h;
+                s = end;
             }
         }
         out.transmittance = T;
