@@ -256,13 +256,16 @@ static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
     double values[2];
     int mode;
     LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
-    LG_CHECK(lg_params_set_int(p, "samples", 64));
+    LG_CHECK(lg_params_set_int(p, "samples", 16));
     LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
     lg_params_destroy(p);
     scene = make_scene(slab, sky, 0.5, 0.5, 1);
     for (mode = 0; mode < 2; ++mode) {
-        lg_params* params = fine_render_params(16);
+        lg_params* params = test_params(); /* 1-voxel steps: the exact path's 64 sky rays per step are costly */
+        LG_CHECK(lg_params_set_int(params, "samples", 16));
+        LG_CHECK(lg_params_set_float(params, "shadow_step", 1));
         set_mode(params, mode);
+        LG_CHECK(lg_params_set_float(params, "primary_step_max", mode == 0 ? 7.0 : 1.0));
         render_centre(scene, camera, params, &values[mode], NULL);
         lg_params_destroy(params);
     }
