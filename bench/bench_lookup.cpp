@@ -13,15 +13,9 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 
-#include "lightgraph.h"
+#include "bench_util.h"
 
 namespace {
-
-void check(lg_status status, const char* what) {
-    if (status == LG_OK) return;
-    std::fprintf(stderr, "%s failed: %s: %s\n", what, lg_status_string(status), lg_last_error());
-    std::exit(1);
-}
 
 template <typename F>
 double bestOfThree(F&& f) {
@@ -47,27 +41,27 @@ int main(int argc, char** argv) {
     lg_graph* graph = nullptr;
     lg_msg* msg = nullptr;
     lg_params* p = nullptr;
-    check(lg_context_create(&ctx), "lg_context_create");
-    check(lg_context_set_threads(ctx, 1), "lg_context_set_threads");
-    check(lg_volume_create_procedural(ctx, "cloud", nullptr, &cloud), "cloud");
-    check(lg_params_create(&p), "params");
-    check(lg_params_set_float3(p, "direction", 0.6, -0.55, -0.45), "direction");
-    check(lg_params_set_float(p, "intensity", 7), "intensity");
-    check(lg_light_create(ctx, "distant", p, &sun), "light");
+    CHECK(lg_context_create(&ctx));
+    CHECK(lg_context_set_threads(ctx, 1));
+    CHECK(lg_volume_create_procedural(ctx, "cloud", nullptr, &cloud));
+    CHECK(lg_params_create(&p));
+    CHECK(lg_params_set_float3(p, "direction", 0.6, -0.55, -0.45));
+    CHECK(lg_params_set_float(p, "intensity", 7));
+    CHECK(lg_light_create(ctx, "distant", p, &sun));
     lg_params_destroy(p);
-    check(lg_params_create(&p), "params");
-    check(lg_params_set_float(p, "density_scale", 8), "density_scale");
-    check(lg_scene_create(ctx, cloud, &sun, 1, p, &scene), "scene");
+    CHECK(lg_params_create(&p));
+    CHECK(lg_params_set_float(p, "density_scale", 8));
+    CHECK(lg_scene_create(ctx, cloud, &sun, 1, p, &scene));
     lg_params_destroy(p);
-    check(lg_params_create(&p), "params");
-    check(lg_params_set_int(p, "iterations", 8), "iterations");
-    check(lg_graph_create(ctx, scene, p, &graph), "graph");
+    CHECK(lg_params_create(&p));
+    CHECK(lg_params_set_int(p, "iterations", 8));
+    CHECK(lg_graph_create(ctx, scene, p, &graph));
     lg_params_destroy(p);
-    check(lg_msg_bake(ctx, graph, nullptr, nullptr, &msg), "bake");
-    check(lg_msg_write(msg, path.c_str()), "lg_msg_write");
+    CHECK(lg_msg_bake(ctx, graph, nullptr, nullptr, &msg));
+    CHECK(lg_msg_write(msg, path.c_str()));
 
     double lo[3], hi[3];
-    check(lg_volume_bounds(cloud, lo, hi), "bounds");
+    CHECK(lg_volume_bounds(cloud, lo, hi));
     std::vector<float> points(3 * kPoints), out(3 * kPoints);
     std::mt19937 rng(7);
     for (size_t i = 0; i < kPoints; ++i)
@@ -99,7 +93,7 @@ int main(int argc, char** argv) {
     } quantities[] = {{LG_MSG_RAW, "RAW"}, {LG_MSG_RADIANCE, "RADIANCE"}, {LG_MSG_EMISSION, "EMISSION"}};
     for (const auto& q : quantities) {
         const double ours = bestOfThree([&] {
-            check(lg_msg_sample_batch(msg, q.quantity, kPoints, points.data(), 3, out.data(), 3), "sample_batch");
+            CHECK(lg_msg_sample_batch(msg, q.quantity, kPoints, points.data(), 3, out.data(), 3));
         });
         std::printf("lg_msg_sample_batch %-14s %8.2f M/s  (%.2fx OpenVDB)\n", q.name, kPoints / ours / 1e6,
                     theirs / ours);
