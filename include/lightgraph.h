@@ -535,6 +535,13 @@ LG_API lg_status lg_image_write(lg_context* context, const char* path, int32_t w
                                 int32_t height, const lg_aov_buffer* buffers, size_t buffer_count,
                                 const lg_params* params);
 
+/* Checks, writing nothing, that lg_image_write could write `path`: its extension names a format
+ * an image writer exists for, its directory exists and is writable, and it is not a directory.
+ * Call it before rendering, so that a bad output path fails at once instead of after the render.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, no extension, no writer for the extension);
+ *   LG_ERROR_IO (the directory is missing or not writable, the path is a directory). Since 0.2. */
+LG_API lg_status lg_image_check_path(const char* path);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <new>
 #include <vector>
 
 #include <unistd.h>
@@ -32,6 +33,24 @@ std::string defaultExr(const std::string& scenePath) {
     return (dot == std::string::npos ? name : name.substr(0, dot)) + ".exr";
 }
 
+// A grid file (.vdb) can be written at `path`: its directory exists and is writable.
+void checkGridPath(const std::string& path, const std::string& what) {
+    const size_t slash = path.find_last_of('/');
+    const std::string directory = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    if (access(directory.c_str(), W_OK) != 0)
+        throw Failure{what + ": cannot write '" + path + "': directory '" + directory + "' " +
+                          (errno == ENOENT ? "does not exist" : "is not writable"),
+                      LG_ERROR_IO};
+}
+
+// Every file a render will write is checked before the work starts, not after it.
+void checkOutputs(const SceneSetup& s, const std::vector<std::string>& images) {
+    for (const std::string& image : images)
+        if (!image.empty()) check(lg_image_check_path(image.c_str()), "output");
+    if (!s.msgCache.empty() && (s.rebake || !std::ifstream(s.msgCache)))
+        checkGridPath(s.msgCache, "multiple_scattering.cache");
+}
+
 struct Loaded {
     Context context;
     SceneSetup setup;
@@ -43,8 +62,7 @@ Loaded load(nlohmann::json scene, const std::string& where, const std::string& b
     check(lg_context_create(l.context.out()));
     check(lg_context_set_threads(l.context.get(), common.threads));
     progress.attach(l.context.get());
-    applyOverrides(scene, options.overrides);
-    l.setup = buildScene(l.context.get(), scene, where, baseDir);
+    l.setup = prepareScene(l.context.get(), std::move(scene), options.overrides, where, baseDir);
     return l;
 }
 
@@ -129,6 +147,15 @@ int report(const Failure& f, const char* command) {
     return exitCodeFor(f.status);
 }
 
+// Anything but a Failure is a defect of the command line (fuzz_scene hunts for them); it still
+// ends in a message and exit code 1, not an abort.
+int reportUnexpected(const std::exception& e, const char* command) {
+    const bool memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    std::fprintf(stderr, "lightgraph %s: %s%s\n", command, memory ? "out of memory: " : "internal error (please report): ",
+                 e.what());
+    return 1;
+}
+
 }  // namespace
 
 int exitCodeFor(int status) { return status == LG_ERROR_INVALID_ARGUMENT ? 2 : 1; }
@@ -139,6 +166,8 @@ int runRender(const RenderOptions& options, const CommonOptions& common) {
                            common);
     } catch (const Failure& f) {
         return report(f, "render");
+    } catch (const std::exception& e) {
+        return reportUnexpected(e, "render");
     }
 }
 
@@ -153,6 +182,7 @@ int renderScene(const nlohmann::json& scene, const std::string& where, const std
                                 : !s.exrPath.empty()     ? s.exrPath
                                                          : defaultExr(options.scenePath);
         const std::string preview = !options.previewPath.empty() ? options.previewPath : s.previewPath;
+        checkOutputs(s, {exr, preview, options.contactSheet});
         const double loadSeconds = secondsSince(start);
         Msg msg;
         if (s.multipleScattering) msg = multipleScattering(l, common, options.graphDumpDir);
@@ -183,6 +213,8 @@ int renderScene(const nlohmann::json& scene, const std::string& where, const std
         return 0;
     } catch (const Failure& f) {
         return report(f, "render");
+    } catch (const std::exception& e) {
+        return reportUnexpected(e, "render");
     }
 }
 
@@ -193,6 +225,7 @@ int runBake(const RenderOptions& options, const CommonOptions& common) {
                         common, progress);
         l.setup.msgCache = options.exrPath;  // -o: where the grid goes
         l.setup.rebake = true;
+        checkGridPath(options.exrPath, "-o");
         Msg msg = multipleScattering(l, common);
         double voxel = 0;
         uint64_t active = 0;
@@ -202,6 +235,8 @@ int runBake(const RenderOptions& options, const CommonOptions& common) {
         return 0;
     } catch (const Failure& f) {
         return report(f, "bake");
+    } catch (const std::exception& e) {
+        return reportUnexpected(e, "bake");
     }
 }
 
@@ -249,6 +284,8 @@ int runInfo(const std::string& path, const CommonOptions&) {
         return 0;
     } catch (const Failure& f) {
         return report(f, "info");
+    } catch (const std::exception& e) {
+        return reportUnexpected(e, "info");
     }
 }
 

@@ -1,5 +1,7 @@
 #include "scene_file.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -56,7 +58,9 @@ void setParam(Params& params, const std::string& scope, const std::string& name,
     lg_status status = LG_OK;
     switch (it->second) {
         case LG_PARAM_INT:
-            expect(value.is_number_integer() || (value.is_number_float() && value.get<double>() == double(int64_t(value.get<double>()))),
+            expect((value.is_number_integer() && !(value.is_number_unsigned() && value.get<uint64_t>() > uint64_t(INT64_MAX))) ||
+                       (value.is_number_float() && std::fabs(value.get<double>()) < 9.2e18 &&
+                                                 value.get<double>() == std::trunc(value.get<double>())),
                    "an integer");
             status = lg_params_set_int(params.get(), name.c_str(), value.get<int64_t>());
             break;
@@ -114,31 +118,108 @@ const std::set<std::string> kSections = {"description", "volume", "shading", "li
 
 }  // namespace
 
-json readSceneFile(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Failure{"cannot read scene file '" + path + "'", LG_ERROR_IO};
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
-    try {
-        return json::parse(text, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
-        // Turn the byte offset into a line and column (1-based).
-        size_t line = 1, column = 1;
-        for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-            if (text[i] == '\n') {
-                ++line;
-                column = 1;
-            } else {
-                ++column;
-            }
+namespace {
+
+// "FILE:LINE:COLUMN" (1-based) of a byte offset into a scene text.
+std::string locate(const std::string& where, const std::string& text, size_t offset) {
+    size_t line = 1, column = 1;
+    for (size_t i = 0; i < offset && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
         }
-        std::string why = e.what();
-        const size_t colon = why.find("parse error");
-        if (colon != std::string::npos) why = why.substr(colon);
-        throw Failure{path + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + why,
+    }
+    return where + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+// The offset of the first '[' or '{' nested deeper than kMaxSceneDepth, or npos. Brackets in
+// strings and comments do not count, as the parser skips them; a closing bracket with nothing
+// open ends the scan, since the parser stops there with a syntax error of its own.
+size_t firstTooDeep(const std::string& text) {
+    size_t depth = 0;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '"') {
+            for (++i; i < text.size() && text[i] != '"'; ++i)
+                if (text[i] == '\\') ++i;
+        } else if (c == '/' && i + 1 < text.size() && (text[i + 1] == '/' || text[i + 1] == '*')) {
+            i = text[i + 1] == '/' ? text.find('\n', i) : text.find("*/", i + 2);
+            if (i == std::string::npos) return i;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxSceneDepth) return i;
+        } else if (c == ']' || c == '}') {
+            if (depth-- == 0) return std::string::npos;
+        }
+    }
+    return std::string::npos;
+}
+
+// Validates the text as the DOM parser will read it and keeps where the first error is: a
+// DOM parse reports a number out of range (1e400) without its position.
+class ErrorLocator : public nlohmann::json_sax<json> {
+public:
+    size_t offset = 0;
+    std::string message;
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool end_object() override { return true; }
+    bool start_array(std::size_t) override { return true; }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t position, const std::string& token, const json::exception& error) override {
+        // A syntax error stops at the byte after the one at fault; a number out of range (a
+        // parse error only to SAX) after its token, so point at the token's start.
+        if (dynamic_cast<const json::parse_error*>(&error)) offset = position > 0 ? position - 1 : 0;
+        else offset = position >= token.size() ? position - token.size() : 0;
+        message = error.what();
+        return false;
+    }
+};
+
+}  // namespace
+
+json parseScene(const std::string& text, const std::string& where) {
+    if (text.size() > kMaxSceneBytes)
+        throw Failure{where + ": larger than " + std::to_string(kMaxSceneBytes >> 20) + " MB, the most a scene file may be",
+                      LG_ERROR_INVALID_ARGUMENT};
+    const size_t deep = firstTooDeep(text);
+    if (deep != std::string::npos)
+        throw Failure{locate(where, text, deep) + ": nested deeper than " + std::to_string(kMaxSceneDepth) +
+                          " levels (a scene needs fewer than 10)",
+                      LG_ERROR_INVALID_ARGUMENT};
+    ErrorLocator locator;
+    if (!json::sax_parse(text, &locator, json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/true)) {
+        std::string why = locator.message;
+        // Drop "[json.exception.parse_error.101] parse error at line 2, column 15: ", said below.
+        for (const char* prefix : {"] ", ": "}) {
+            const size_t start = why.find(prefix);
+            if (start != std::string::npos && (prefix[0] == ']' || why.compare(0, 11, "parse error") == 0))
+                why = why.substr(start + 2);
+        }
+        throw Failure{locate(where, text, locator.offset) + ": " + why,
                       LG_ERROR_INVALID_ARGUMENT};
     }
+    return json::parse(text, nullptr, true, /*ignore_comments=*/true);
+}
+
+json readSceneFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Failure{"cannot read scene file '" + path + "'", LG_ERROR_IO};
+    // Read at most one chunk past the limit, so that /dev/zero or a pipe cannot exhaust memory.
+    std::string text;
+    char chunk[1 << 16];
+    while (text.size() <= kMaxSceneBytes && (in.read(chunk, sizeof chunk) || in.gcount() > 0))
+        text.append(chunk, size_t(in.gcount()));
+    if (in.bad()) throw Failure{"cannot read scene file '" + path + "' (is it a directory?)", LG_ERROR_IO};
+    return parseScene(text, path);
 }
 
 void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
@@ -147,6 +228,13 @@ void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
         if (eq == std::string::npos || eq == 0)
             throw Failure{"--set '" + o + "': expected KEY=VALUE, e.g. shading.density_scale=2", LG_ERROR_INVALID_ARGUMENT};
         const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
+        if (firstTooDeep(text) != std::string::npos)
+            throw Failure{"--set '" + key + "=...': the value is nested deeper than " + std::to_string(kMaxSceneDepth) +
+                              " levels",
+                          LG_ERROR_INVALID_ARGUMENT};
+        if (size_t(std::count(key.begin(), key.end(), '.')) >= kMaxSceneDepth)
+            throw Failure{"--set: the key has more than " + std::to_string(kMaxSceneDepth) + " parts",
+                          LG_ERROR_INVALID_ARGUMENT};
         json value = json::parse(text, nullptr, false);
         if (value.is_discarded()) value = text;  // not JSON: a plain string
         std::string pointer;
@@ -279,4 +367,10 @@ SceneSetup buildScene(lg_context* context, const json& scene, const std::string&
         if (output.contains("preview")) setup.previewPath = resolve(baseDir, stringAt(output, "preview", where, "output"));
     }
     return setup;
+}
+
+SceneSetup prepareScene(lg_context* context, json scene, const std::vector<std::string>& overrides,
+                        const std::string& where, const std::string& baseDir) {
+    applyOverrides(scene, overrides);
+    return buildScene(context, scene, where, baseDir);
 }

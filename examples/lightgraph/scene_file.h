@@ -10,7 +10,17 @@
 
 #include "cli_support.h"
 
-// Reads a scene file; a syntax error is a Failure naming file, line and column.
+// Limits on scene files: a scene needs a few KB and fewer than 10 levels of nesting; the limits
+// keep a damaged or hostile file from exhausting memory or the stack (copies of a JSON value
+// recurse through its levels).
+constexpr size_t kMaxSceneBytes = size_t(64) << 20;
+constexpr size_t kMaxSceneDepth = 256;
+
+// Parses a scene's text; any malformed input (syntax, numbers out of range, nesting or size over
+// the limits) is a Failure naming `where`, line and column.
+nlohmann::json parseScene(const std::string& text, const std::string& where);
+
+// Reads and parses a scene file (at most kMaxSceneBytes).
 nlohmann::json readSceneFile(const std::string& path);
 
 // Applies "a.b.c=value" overrides (value parsed as JSON when it is valid JSON, else taken as a
@@ -31,6 +41,12 @@ struct SceneSetup {
     std::string exrPath, previewPath;  // from the scene's "output" ("" if absent)
 };
 
-// `where` names the scene file in messages; relative paths resolve against `baseDir`.
+// `where` names the scene file in messages; relative paths resolve against `baseDir`. A JSON
+// value of the wrong kind anywhere is a Failure naming it, never a json exception.
 SceneSetup buildScene(lg_context* context, const nlohmann::json& scene, const std::string& where,
                       const std::string& baseDir);
+
+// What `lightgraph render SCENE.json` and `bake` do before any work: applies the overrides and
+// builds the scene, with every error a Failure (the fuzz_scene harness drives this function).
+SceneSetup prepareScene(lg_context* context, nlohmann::json scene, const std::vector<std::string>& overrides,
+                        const std::string& where, const std::string& baseDir);

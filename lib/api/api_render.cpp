@@ -98,6 +98,13 @@ lg_status lg_render_tile(lg_context* context, const lg_scene* scene, const lg_ca
     });
 }
 
+lg_status lg_image_check_path(const char* path) {
+    return guard(__func__, [&] {
+        require(path, "path");
+        lg::checkImagePath(path);
+    });
+}
+
 lg_status lg_image_write(lg_context* context, const char* path, int32_t width, int32_t height,
                          const lg_aov_buffer* buffers, size_t buffer_count, const lg_params* params) {
     return guard(__func__, [&] {
@@ -110,8 +117,8 @@ lg_status lg_image_write(lg_context* context, const char* path, int32_t width, i
         if (naming != "default" && naming != "legacy")
             lg::fail(Status::InvalidArgument, "parameter 'aov_naming' is '" + naming + "'; expected default or legacy");
         const bool legacy = naming == "legacy";
+        lg::checkImagePath(path);
         const std::string ext = lowerExtension(path);
-        if (ext.empty()) lg::fail(Status::InvalidArgument, std::string("'") + path + "' has no file extension");
 
         std::vector<lg::ImageLayer> layers;
         for (int a = 0; a < LG_AOV_COUNT; ++a) {

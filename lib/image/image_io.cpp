@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
+#include <unistd.h>
 
 #include "core/error.h"
 
@@ -116,6 +118,26 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
     if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()))
         fail(Status::Io, "writing '" + path + "' failed: " + out->geterror());
     if (!out->close()) fail(Status::Io, "closing '" + path + "' failed: " + out->geterror());
+}
+
+void checkImagePath(const std::string& path) {
+    namespace fs = std::filesystem;
+    const fs::path file(path);
+    if (!file.has_extension() || file.extension() == ".")
+        fail(Status::InvalidArgument, "'" + path + "' has no file extension (.exr for every AOV, .png/.jpg/.tif for a preview)");
+    // create() only looks the extension up among OIIO's writers; nothing is opened.
+    if (!OIIO::ImageOutput::create(path)) {
+        (void)OIIO::geterror();  // clear OIIO's message for this thread
+        fail(Status::InvalidArgument, "no image format writes '" + file.extension().string() + "' files ('" + path +
+                                          "'; .exr for every AOV, .png/.jpg/.tif for a preview)");
+    }
+    std::error_code error;
+    if (fs::is_directory(file, error)) fail(Status::Io, "'" + path + "' is a directory");
+    const fs::path directory = file.has_parent_path() ? file.parent_path() : fs::path(".");
+    if (!fs::is_directory(directory, error))
+        fail(Status::Io, "cannot write '" + path + "': directory '" + directory.string() + "' does not exist");
+    if (::access(directory.c_str(), W_OK) != 0)
+        fail(Status::Io, "cannot write '" + path + "': directory '" + directory.string() + "' is not writable");
 }
 
 namespace {

@@ -20,6 +20,10 @@ struct ExrOptions {
     std::string compression = "zip";
 };
 
+// Throws InvalidArgument unless an image writer exists for the path's extension, Io unless
+// its directory exists and is writable (and the path itself is not a directory).
+void checkImagePath(const std::string& path);
+
 // Writes all layers into one EXR. Throws Io / InvalidArgument.
 void writeExr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
               const ExrOptions& options);

@@ -1,10 +1,14 @@
 // lg_image_write round trips, read back with OpenImageIO directly: EXR layer and channel
-// names, values, half floats, legacy naming; the colour-managed preview's encoding; errors.
+// names, values, half floats, legacy naming; the colour-managed preview's encoding; errors, and
+// the same errors from lg_image_check_path before anything is written.
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+#include <sys/stat.h>
 
 extern "C" {
 #include "test_util.h"
@@ -145,6 +149,22 @@ void writeErrors(void**) {
                     LG_ERROR_INVALID_ARGUMENT, "'path'");
 }
 
+// lg_image_check_path says up front what lg_image_write would refuse, and writes nothing.
+void checkPathBeforeWriting(void**) {
+    LG_CHECK(lg_image_check_path(tmpPath("ok.exr").c_str()));
+    LG_CHECK(lg_image_check_path(tmpPath("ok.PNG").c_str()));
+    LG_CHECK(lg_image_check_path("relative.exr"));
+    assert_null(std::fopen(tmpPath("ok.exr").c_str(), "r"));
+    LG_EXPECT_ERROR(lg_image_check_path("/nonexistent/dir/out.exr"), LG_ERROR_IO, "'/nonexistent/dir' does not exist");
+    LG_EXPECT_ERROR(lg_image_check_path(tmpPath("noext").c_str()), LG_ERROR_INVALID_ARGUMENT, "no file extension");
+    LG_EXPECT_ERROR(lg_image_check_path(tmpPath("out.xyz").c_str()), LG_ERROR_INVALID_ARGUMENT, "'.xyz'");
+    LG_EXPECT_ERROR(lg_image_check_path(test_tmp_dir()), LG_ERROR_INVALID_ARGUMENT, "no file extension");
+    const std::string directory = tmpPath("dir.exr");
+    assert_int_equal(mkdir(directory.c_str(), 0755) == 0 || errno == EEXIST, 1);
+    LG_EXPECT_ERROR(lg_image_check_path(directory.c_str()), LG_ERROR_IO, "is a directory");
+    LG_EXPECT_ERROR(lg_image_check_path(nullptr), LG_ERROR_INVALID_ARGUMENT, "'path'");
+}
+
 int setup(void**) { return lg_context_create(&ctx) == LG_OK ? 0 : -1; }
 int teardown(void**) { return lg_context_release(ctx) == LG_OK ? 0 : -1; }
 
@@ -156,6 +176,7 @@ int main() {
         cmocka_unit_test(exrHalfAndLegacyNames),
         cmocka_unit_test(previewIsColourManaged),
         cmocka_unit_test(writeErrors),
+        cmocka_unit_test(checkPathBeforeWriting),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -80,6 +80,11 @@ def test_set_overrides_values(tmp_path):
     ("lights.99999999999.intensity=1", "index 99999999999 is past the end of 'lights' (size 1)"),
     ("lights.5.intensity=1", "index 5 is past the end of 'lights' (size 1)"),
     ("extra.list.45777777777=1", "index 45777777777 is past the end of 'extra.list' (size 0)"),
+    ("render.samples=1e300", "render.samples: expected an integer"),
+    ("render.samples=18446744073709551615", "render.samples: expected an integer"),
+    ("lights.0.intensity=1e999", "lights[0].intensity: expected a number"),
+    ("render.samples=" + "[" * 50000 + "]" * 50000, "nested deeper than 256 levels"),
+    ("a." * 300 + "b=1", "more than 256 parts"),
 ])
 def test_bad_values_name_the_key(tmp_path, override, fragment):
     scene = write_scene(tmp_path, SMALL_CLOUD)
@@ -94,6 +99,64 @@ def test_syntax_errors_give_line_and_column(tmp_path):
     result = run("render", scene, "-q")
     assert result.returncode == 2
     assert f"{scene}:3:" in result.stderr
+
+
+# Issue 20: two scene files that crashed the command line (SIGABRT on an uncaught exception,
+# SIGSEGV from recursion over a deep document); both are now input errors with their position.
+def test_a_number_out_of_range_is_an_error_at_its_line_and_column(tmp_path):
+    text = json.dumps(SMALL_CLOUD, indent=2).replace('"intensity": 3.0', '"intensity": 1e400')
+    line = next(i for i, l in enumerate(text.splitlines(), 1) if "1e400" in l)
+    column = text.splitlines()[line - 1].index("1e400") + 1
+    result = run("render", write_scene(tmp_path, text), "-o", tmp_path / "x.exr", "-q")
+    assert result.returncode == 2, result.stderr
+    assert f"scene.json:{line}:{column}: number overflow parsing '1e400'" in result.stderr
+
+
+def test_deep_nesting_is_refused_before_it_exhausts_the_stack(tmp_path):
+    depth = 300_000  # 1.2 MB; the recursion over it overflowed an 8 MB stack
+    scene = write_scene(tmp_path, '{"a": ' + "[" * depth + "]" * depth + "}")
+    result = run("render", scene, "-o", tmp_path / "x.exr", "-q")
+    assert result.returncode == 2, result.stderr
+    assert "scene.json:1:262: nested deeper than 256 levels" in result.stderr
+    # Brackets inside strings and comments are not nesting.
+    text = json.dumps({**SMALL_CLOUD, "description": "[" * 1000}).replace("{", "{ // [[[[[[\n", 1)
+    assert run("render", write_scene(tmp_path, text, "ok.json"), "-o", tmp_path / "ok.exr", "-q").returncode == 0
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (ROOT / "tests/fuzz/regressions").glob("scene_*.json")))
+def test_fuzz_regression_scenes_are_input_errors(tmp_path, name):
+    result = run("render", ROOT / "tests/fuzz/regressions" / name, "-o", tmp_path / "x.exr", "-q")
+    assert result.returncode == 2, result.stderr
+    assert f"{name}:" in result.stderr
+
+
+def test_scene_files_over_the_size_limit_are_refused(tmp_path):
+    huge = tmp_path / "huge.json"
+    with open(huge, "wb") as f:
+        f.truncate(65 << 20)  # sparse: no disk used
+    result = run("render", huge, "-q")
+    assert result.returncode == 2, result.stderr
+    assert "larger than 64 MB" in result.stderr
+    assert run("render", tmp_path, "-q").returncode == 1  # a directory
+
+
+def test_output_paths_are_checked_before_any_work(tmp_path):
+    cache = tmp_path / "ms.vdb"
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"cache": str(cache)}})
+    for args, code, fragment in [
+        (["-o", tmp_path / "missing" / "x.exr"], 1, "directory '%s' does not exist" % (tmp_path / "missing")),
+        (["-o", tmp_path / "x.xyz"], 2, "no image format writes '.xyz'"),
+        (["-o", tmp_path / "x.exr", "--preview", tmp_path / "missing" / "x.png"], 1, "does not exist"),
+        (["-o", tmp_path / "x.exr", "--contact-sheet", tmp_path / "sheet"], 2, "no file extension"),
+        (["-o", tmp_path / "x.exr", "--set", f"multiple_scattering.cache={tmp_path}/missing/ms.vdb"], 1,
+         "multiple_scattering.cache: cannot write"),
+    ]:
+        result = run("render", scene, *args, "-q")
+        assert result.returncode == code, (args, result.stderr)
+        assert fragment in result.stderr, (args, result.stderr)
+        assert not cache.exists(), "the bake ran before the output path was checked"
+    result = run("bake", scene, "-o", tmp_path / "missing" / "ms.vdb", "-q")
+    assert result.returncode == 1 and "does not exist" in result.stderr, result.stderr
 
 
 def test_missing_files_are_runtime_errors(tmp_path):

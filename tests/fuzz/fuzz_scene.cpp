@@ -1,5 +1,8 @@
-// libFuzzer harness: arbitrary text as a JSON scene file of the command line, with a --set
-// override drawn from it too. Every outcome must be a Failure with a message, never a crash.
+// libFuzzer harness: arbitrary bytes as the text of a scene file, through exactly what
+// `lightgraph render SCENE.json --set LINE` runs before rendering (parseScene, then
+// prepareScene), with the override drawn from the input's last line. Every outcome must be a
+// Failure with a message: any other exception escaping here is a finding, as it would abort the
+// command line without the last-resort handler.
 #include <cstdint>
 #include <string>
 
@@ -14,18 +17,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }();
     const std::string text(reinterpret_cast<const char*>(data), size);
     try {
-        nlohmann::json scene = nlohmann::json::parse(text, nullptr, true, true);
+        nlohmann::json scene = parseScene(text, "fuzz.json");
+        // Keep the volume tiny whatever the input asks for (the volume is built here; the graph
+        // and the render are not, so their sizes do not matter).
+        if (scene.is_object()) scene["volume"] = {{"procedural", "cloud"}, {"resolution", 8}};
+        std::vector<std::string> overrides;
         const size_t newline = text.rfind('\n');
-        if (newline != std::string::npos) applyOverrides(scene, {text.substr(newline + 1)});
-        if (scene.is_object()) {  // keep the volume tiny whatever the input asks for
-            scene["volume"] = {{"procedural", "cloud"}, {"resolution", 8}};
-            if (scene.contains("multiple_scattering") && scene["multiple_scattering"].is_object())
-                scene["multiple_scattering"]["graph"] = {{"iterations", 1}, {"points", 8}};
-        }
-        SceneSetup setup = buildScene(context, scene, "fuzz.json", "/nonexistent");
+        if (newline != std::string::npos && text.compare(newline + 1, 6, "volume") != 0)
+            overrides.push_back(text.substr(newline + 1));
+        const SceneSetup setup = prepareScene(context, std::move(scene), overrides, "fuzz.json", "/nonexistent");
         (void)setup;
     } catch (const Failure&) {
-    } catch (const nlohmann::json::exception&) {
     }
     return 0;
 }
