@@ -147,18 +147,17 @@ int report(const Failure& f, const char* command) {
     return exitCodeFor(f.status);
 }
 
-// Anything but a Failure is a defect of the command line (fuzz_scene hunts for them); it still
-// ends in a message and exit code 1, not an abort.
+
+}  // namespace
+
+int exitCodeFor(int status) { return status == LG_ERROR_INVALID_ARGUMENT ? 2 : 1; }
+
 int reportUnexpected(const std::exception& e, const char* command) {
     const bool memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
     std::fprintf(stderr, "lightgraph %s: %s%s\n", command, memory ? "out of memory: " : "internal error (please report): ",
                  e.what());
     return 1;
 }
-
-}  // namespace
-
-int exitCodeFor(int status) { return status == LG_ERROR_INVALID_ARGUMENT ? 2 : 1; }
 
 int runRender(const RenderOptions& options, const CommonOptions& common) {
     try {

@@ -2,6 +2,7 @@
 // 0 ok, 1 runtime error, 2 usage or input error.
 #pragma once
 
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -34,3 +35,7 @@ int runParams(const std::string& scope, const std::string& format);
 
 // Exit code for a failure status: 2 for bad input, 1 for anything else.
 int exitCodeFor(int status);
+
+// Anything but a Failure is a defect of the command line (fuzz_scene and fuzz_flags hunt for
+// them); it still ends in a message on stderr and exit code 1, not an abort.
+int reportUnexpected(const std::exception& e, const char* command);

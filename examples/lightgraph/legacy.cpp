@@ -319,5 +319,7 @@ int runLegacy(const std::vector<std::string>& args) {
     } catch (const Failure& f) {
         std::fprintf(stderr, "lightgraph render: %s\n", f.message.c_str());
         return exitCodeFor(f.status);
+    } catch (const std::exception& e) {
+        return reportUnexpected(e, "render");
     }
 }

@@ -52,10 +52,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         scene["render"]["height"] = 4;
         scene["multiple_scattering"]["graph"]["iterations"] = 1;
         scene["multiple_scattering"]["graph"]["points"] = 8;
-        SceneSetup setup = buildScene(fixture.context, scene, "command line", "/nonexistent");
+        const SceneSetup setup = prepareScene(fixture.context, std::move(scene), {}, "command line", "/nonexistent");
         (void)setup;
-    } catch (const Failure&) {
-    } catch (const nlohmann::json::exception&) {
+    } catch (const Failure&) {  // only the command line's own errors: any other exception is a finding
     }
     return 0;
 }
