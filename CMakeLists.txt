@@ -66,6 +66,7 @@ add_library(lightgraph_objects OBJECT
   lib/volume/vdb_layout.cpp
   lib/volume/procedural.cpp
   lib/scene/camera.cpp
+  lib/scene/light_cache.cpp
   lib/scene/lights.cpp
   lib/scene/shading.cpp
   lib/graph/graph_build.cpp
@@ -74,7 +75,6 @@ add_library(lightgraph_objects OBJECT
   lib/msg/calibration.cpp
   lib/msg/msg_io.cpp
   lib/render/integrator.cpp
-  lib/render/light_cache.cpp
   lib/render/settings.cpp
   lib/render/tile.cpp
   lib/image/image_io.cpp

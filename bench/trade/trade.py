@@ -1,15 +1,18 @@
 """The speed-accuracy trade of LightGraph against Mitsuba 3 path tracing, on the procedural cloud,
-the Mantaflow plume and the Mantaflow fire (docs/trade.md has the results and how to read them).
+the Mantaflow plume, the Mantaflow fire (as smoke) and the cloud made thick (docs/trade.md has
+the results and how to read them).
 
 For each scene: a high-spp Mitsuba reference (full multiple scattering, and single scattering
 only; cached in bench/out/trade/cache, outside git); Mitsuba full multiple scattering over
-spp in {1, 4, 16, 64, 256}; ours over iterations λ in {1, 5, 25, 100, 500} and points per kernel
-k in {1, 2, 5} (our time = create-graph + bake + render, wall clock, same threads). Metrics:
-relative RMSE over the image and inside the volume (alpha > 0.01), with the reference's own noise
-removed; the ratio of mean energies; HDR-FLIP; single and multiple scattering separately. Output:
-docs/trade.md, docs/trade.png, bench/out/trade/results.json.
+spp in {1, 4, 16, 64, 256}; ours over iterations λ in {1, 5, 25, 100} and points per kernel
+k in {2, 5} at 4 spp, and with b traced bounces (λ 25) over spp. Our time is a whole frame from a
+new scene: scene + create-graph + bake + render, the light caches included, wall clock, the same
+threads. Metrics: relative RMSE over the image and inside the volume (alpha > 0.01), with the
+reference's own noise removed; the ratio of mean energies; HDR-FLIP; single and multiple
+scattering separately. Output: docs/trade.png, bench/out/trade/results.json and
+bench/out/trade/trade-table.md (the tables of docs/trade.md's "All runs").
 
-    .venv/bin/python bench/trade/trade.py              # defaults: ≤ 15 minutes here, references included
+    .venv/bin/python bench/trade/trade.py              # defaults: ~25 minutes here with cached references
     .venv/bin/python bench/trade/trade.py --quick      # a smoke run (small images, few settings)
 """
 from __future__ import annotations
@@ -81,12 +84,18 @@ def run_scene(ctx, study, args, cache):
         print(f"  mitsuba spp {spp:4d}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
               f"(inside {run['full']['error_inside']:.4f})  FLIP {run['flip']:.4f}", flush=True)
 
-    def ours(graph, graph_seconds, iterations, k, bounces, samples):
+    def ours(iterations, k, bounces, samples):
+        # Every run is a whole frame from a new scene: its light caches (built by the first call
+        # that needs them) are counted, as in a render of one frame, not reused from an earlier run.
+        start = time.perf_counter()
+        frame = lg.Scene(scene.volume, scene.lights, context=ctx, **scene.shading)
+        graph = lg.Graph(frame, iterations=iterations, context=ctx)
+        graph_seconds = time.perf_counter() - start
         start = time.perf_counter()
         msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx)
         bake_seconds = time.perf_counter() - start
         start = time.perf_counter()
-        images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
+        images = lg.render(frame, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
                            samples=samples, ms_bounces=bounces, context=ctx)
         render_seconds = time.perf_counter() - start
         beauty = images["beauty"][..., :3]
@@ -109,14 +118,11 @@ def run_scene(ctx, study, args, cache):
               f"{run['equal_error_speedup_inside']:.2f}, FLIP {run['equal_flip_speedup']:.2f})", flush=True)
 
     for iterations in args.iterations:
-        start = time.perf_counter()
-        graph = lg.Graph(scene, iterations=iterations, context=ctx)
-        graph_seconds = time.perf_counter() - start
         for k in args.kernel_points:
-            ours(graph, graph_seconds, iterations, k, 0, args.samples)
+            ours(iterations, k, 0, args.samples)
         if iterations == args.bounce_iterations:
             for bounces, samples in args.bounce_runs:
-                ours(graph, graph_seconds, iterations, args.kernel_points[0], bounces, samples)
+                ours(iterations, args.kernel_points[0], bounces, samples)
     return result
 
 
@@ -199,7 +205,7 @@ def main() -> None:
         args.iterations, args.kernel_points, args.spp, args.ref_spp, scale = (
             [1, 5, 25, 100], [2, 5], [1, 4, 16, 64, 256], None, 1.5)
         # The convergent knob: b traced bounces ending in the MSG, over samples per pixel.
-        args.bounce_iterations, args.bounce_runs = 25, [(1, 4), (1, 16), (1, 64), (2, 64)]
+        args.bounce_iterations, args.bounce_runs = 25, [(1, 4), (1, 16), (1, 64), (1, 256), (2, 64)]
     args.samples = 4
     stem = "trade-quick" if args.quick else "trade"
     target = args.out if args.quick else args.docs

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "render/light_cache.h"
+#include "scene/light_cache.h"
 #include "api/handles.h"
 #include "core/math.h"
 #include "image/image_io.h"

@@ -131,6 +131,10 @@ std::vector<ParamSpec> buildRegistry() {
                     "Light diffusion carries: 'escape' — what a vertex's scattered light feeds in all later "
                     "orders, L·P/(1 − albedo·P), P the chance it meets the medium again; 'conserve' — all "
                     "received light, as the original LightGraph."),
+        stringParam("msg", "shadow_cache", "on",
+                    "on: the light at graph vertices and at the probes' collisions is read from the "
+                    "scene's light caches (those of the render parameter shadow_cache, built once at "
+                    "the default resolutions and shared with renders that use them); off: marched."),
         intParam("msg", "escape_directions", 16, 1, 1024,
                  "Directions per vertex that estimate the chance P of scattering again (energy_model escape)."),
         stringParam("msg", "calibration", "auto",

@@ -37,6 +37,10 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
     s.escapeDirections = int(p.getInt("escape_directions"));
     s.calibration = CalibrationSettings::fromParams(p, s.escapeEnergy);
     s.skipBelow = p.getFloat("skip_below");
+    const std::string cache = p.getString("shadow_cache");
+    if (cache != "on" && cache != "off")
+        fail(Status::InvalidArgument, "parameter 'shadow_cache' is '" + cache + "'; expected on or off");
+    s.lightCache.enabled = cache == "on";
     return s;
 }
 
@@ -51,8 +55,11 @@ namespace {
 // Light arriving at graph vertices. One instance per thread.
 class VertexLighter {
 public:
-    VertexLighter(const Scene& lights, const GraphSettings& graph, const BakeSettings& bake)
-        : scene_(lights), shading_(lights.shading), graph_(graph), bake_(bake), map_(*lights.volume->grids().density),
+    // `caches` (may be null) serve the lights when the vertices' shadow medium is the render's
+    // (scatter_density_scale 1); otherwise shadow rays are marched.
+    VertexLighter(const Scene& lights, const GraphSettings& graph, const BakeSettings& bake, const LightCaches* caches)
+        : scene_(lights), shading_(lights.shading), graph_(graph), bake_(bake),
+          caches_(graph.scatterDensityScale == 1 ? caches : nullptr), map_(*lights.volume->grids().density),
           shadows_(*lights.volume,
                    {shading_.densityScale * shading_.shadowDensityScale * graph.scatterDensityScale, shading_.densityMax},
                    graph.step * lights.volume->voxelSize(), minPositiveComponent(shading_.extinction), bake.cutoff),
@@ -63,8 +70,14 @@ public:
     // L_v = albedo · Σ_lights mean(value · T) + emission, T through the scatter density.
     Rgb light(const Vec3& p, RandomStream& rng) {
         const openvdb::Vec3d index = map_.position(p);
+        const double at[3] = {index.x(), index.y(), index.z()};
         Rgb sum;
-        for (const auto& light : scene_.lights) {
+        for (size_t l = 0; l < scene_.lights.size(); ++l) {
+            const auto& light = scene_.lights[l];
+            if (const LightCache* cache = caches_ ? caches_->of(l) : nullptr) {
+                sum += cache->incidentAt(*light, p, at, shading_.extinction);
+                continue;
+            }
             const int samples = light->samples() > 1 ? light->samples() * bake_.lightSampleScale : light->samples();
             Rgb lightSum;
             for (int s = 0; s < samples; ++s) {
@@ -120,6 +133,7 @@ private:
     const Shading& shading_;
     const GraphSettings& graph_;
     const BakeSettings& bake_;
+    const LightCaches* caches_;
     IndexMap map_;
     ShadowMarcher shadows_;
     GridSampler density_;
@@ -290,10 +304,18 @@ struct BakeProbes {
     bool skip = false;
 };
 
-BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSettings& settings) {
+// The scene's light caches for this bake (shared with renders of the same cache settings), or
+// null when the bake marches its shadow rays.
+std::shared_ptr<const LightCaches> bakeCaches(const Context& context, const Scene& scene, const BakeSettings& settings) {
+    if (!settings.lightCache.enabled || !scene.lightCaches || scene.lights.empty()) return nullptr;
+    return scene.lightCaches->get(context, scene, settings.lightCache);
+}
+
+BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSettings& settings,
+                     const LightCaches* caches) {
     BakeProbes out;
     if (!settings.calibration.enabled) return out;
-    out.probes = traceProbes(context, lights, settings.calibration);
+    out.probes = traceProbes(context, lights, settings.calibration, caches);
     const double ratio = out.probes.msToSingle();
     out.skip = !out.probes.positions.empty() && ratio < settings.skipBelow;
     if (out.skip) {
@@ -331,7 +353,8 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
                                    const BakeSettings& settings) {
     using clock = std::chrono::steady_clock;
     checkCompatible(*graph.scene, *lights);
-    const BakeProbes probed = probeBake(context, *lights, settings);
+    const auto caches = bakeCaches(context, *lights, settings);
+    const BakeProbes probed = probeBake(context, *lights, settings, caches.get());
     const int iterations = int(graph.iterations.size());
     std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
     std::vector<double> seconds(size_t(iterations) * 2, 0.0);
@@ -346,7 +369,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     // Lighting and diffusion, per iteration in parallel; each keyed by (seed, global iteration, vertex).
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, iterations), [&](const tbb::blocked_range<int>& range) {
-            VertexLighter lighter(*lights, graph.settings, settings);
+            VertexLighter lighter(*lights, graph.settings, settings, caches.get());
             DijkstraScratch scratch;
             for (int i = range.begin(); i != range.end(); ++i) {
                 if (progress.cancelled()) return;
@@ -423,7 +446,7 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
     const auto t0 = clock::now();
     double radius = 0;
     auto grid = rasterize(context, volume, vertices, settings, radius);
-    const BakeProbes probed = probeBake(context, *scene, settings);
+    const BakeProbes probed = probeBake(context, *scene, settings, bakeCaches(context, *scene, settings).get());
     MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(scene, std::move(grid));
     applyProbes(context, *scene, probed, settings, raw, *msg);

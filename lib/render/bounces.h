@@ -36,8 +36,9 @@ struct StepReservoir {
 
 class TracedBounces {
 public:
-    TracedBounces(const Scene& scene, const RenderSettings& settings, const MsgSampler& msg)
-        : scene_(scene), msg_(msg), bounces_(settings.msBounces), walk_(scene, settings.primaryStep, settings.cutoff),
+    TracedBounces(const Scene& scene, const RenderSettings& settings, const MsgSampler& msg, const LightCaches* caches)
+        : scene_(scene), msg_(msg), bounces_(settings.msBounces),
+          walk_(scene, settings.primaryStep, settings.cutoff, caches),
           density_(*scene.volume->grids().density) {}
 
     // φ_ms at x: b traced collisions, then the MSG; times the shading's artistic MS multipliers.

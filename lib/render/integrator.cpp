@@ -6,7 +6,7 @@
 
 #include "msg/msg_grid.h"
 #include "render/bounces.h"
-#include "render/light_cache.h"
+#include "scene/light_cache.h"
 #include "volume/march.h"
 
 namespace lg {
@@ -60,7 +60,7 @@ struct Integrator::State {
             if (!grids.emissionSharesIndexSpace) emissionTransform = &grids.emission->transform();
         }
         if (msg && n.multiple) multiple = std::make_unique<MsgSampler>(*msg);
-        if (multiple && rs.msBounces > 0) bounces = std::make_unique<TracedBounces>(s, rs, *multiple);
+        if (multiple && rs.msBounces > 0) bounces = std::make_unique<TracedBounces>(s, rs, *multiple, caches);
         primaryStep = rs.primaryStep * s.volume->voxelSize();
         primaryStepMax = std::min(rs.primaryStepMax, BrickMajorant::kReach) * s.volume->voxelSize();
         if (primaryStepMax > primaryStep && grids.majorant && !grids.majorant->empty() &&
@@ -116,17 +116,11 @@ struct Integrator::State {
         return sum;
     }
 
-    // One light's term from its cache: the shadowed sky light as gathered, or the light's own
-    // value (exact at the point) times the cached transmittance.
+    // One light's term from its cache (LightCache::incidentAt).
     Rgb cachedLight(const LightEntry& e, Vec3 world, const openvdb::Vec3d& index) const {
-        if (e.cache->kind == LightCache::Kind::Environment)
-            return e.cache->incident.sample(index.x(), index.y(), index.z());
-        const LightSample ls = e.light->sample(world, 0, 0);
-        if (!castShadows) return ls.value;
-        const float depth = e.cache->depth.sample(index.x(), index.y(), index.z());
-        const Rgb& sigmaT = shading.extinction;
-        if (greyExtinction) return ls.value * std::exp(-sigmaT.r * depth);
-        return ls.value * Rgb(std::exp(-sigmaT.r * depth), std::exp(-sigmaT.g * depth), std::exp(-sigmaT.b * depth));
+        if (!castShadows && e.cache->kind == LightCache::Kind::Depth) return e.light->sample(world, 0, 0).value;
+        const double at[3] = {index.x(), index.y(), index.z()};
+        return e.cache->incidentAt(*e.light, world, at, shading.extinction);
     }
 
     float emissionAt(Vec3 world, const openvdb::Vec3d& index) const {

@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "core/math.h"
-#include "render/light_cache.h"
+#include "scene/light_cache.h"
 
 namespace lg {
 

@@ -5,7 +5,7 @@
 
 #include "core/rng.h"
 #include "render/integrator.h"
-#include "render/light_cache.h"
+#include "scene/light_cache.h"
 #include "scene/scene.h"
 
 namespace lg {
@@ -27,9 +27,11 @@ void renderTile(const Context& context, const Scene& scene, const Camera& camera
     needs.lights = targets.wants(Aov::Beauty) || targets.wants(Aov::Single);
     needs.emission = targets.wants(Aov::Beauty) || targets.wants(Aov::Emission);
     needs.multiple = targets.wants(Aov::Beauty) || targets.wants(Aov::Multiple);
-    // Built (or found) before the tile's progress starts: the build reports its own.
+    // Built (or found) before the tile's progress starts: the build reports its own. Traced
+    // bounces read them too, so a tile asking for the multiple AOV alone sees the same light.
+    const bool tracesBounces = needs.multiple && msg && settings.msBounces > 0;
     std::shared_ptr<const LightCaches> caches;
-    if (needs.lights && settings.lightCache.enabled && scene.lightCaches && !scene.lights.empty())
+    if ((needs.lights || tracesBounces) && settings.lightCache.enabled && scene.lightCaches && !scene.lights.empty())
         caches = scene.lightCaches->get(context, scene, settings.lightCache);
     Progress progress(context, "render", uint64_t(region.height) * uint64_t(region.width));
     constexpr int kChunk = 32;  // pixels between progress reports (and cancellation checks)

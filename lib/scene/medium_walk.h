@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "core/rng.h"
+#include "scene/light_cache.h"
 #include "scene/scene.h"
 #include "volume/march.h"
 
@@ -43,8 +44,9 @@ public:
     // `step` in density voxels, of free flights and shadow rays; shadow rays continue by Russian
     // roulette below transmittance `cutoff`. The medium is the shadow rays' (density_scale ·
     // shadow_density_scale, clamped), the one light crosses between scattering events.
-    MediumWalk(const Scene& scene, double step, float cutoff)
-        : scene_(scene), shading_(scene.shading), map_(*scene.volume->grids().density),
+    // `caches` (may be null): the scene's light caches, read instead of shadow rays to the lights.
+    MediumWalk(const Scene& scene, double step, float cutoff, const LightCaches* caches = nullptr)
+        : scene_(scene), shading_(scene.shading), caches_(caches), map_(*scene.volume->grids().density),
           spans_(scene.volume->grids().densitySpans.get()), density_(*scene.volume->grids().density),
           medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
           shadows_(*scene.volume, medium_, step * scene.volume->voxelSize(), minPositiveComponent(shading_.extinction),
@@ -63,8 +65,14 @@ public:
     // Σ_lights mean(value · T): the fluence of unscattered light at p.
     Rgb directFluence(const Vec3& p, RandomStream& rng) {
         const openvdb::Vec3d index = map_.position(p);
+        const double at[3] = {index.x(), index.y(), index.z()};
         Rgb sum;
-        for (const auto& light : scene_.lights) {
+        for (size_t l = 0; l < scene_.lights.size(); ++l) {
+            const auto& light = scene_.lights[l];
+            if (const LightCache* cache = caches_ ? caches_->of(l) : nullptr) {
+                sum += cache->incidentAt(*light, p, at, shading_.extinction);
+                continue;
+            }
             const int samples = light->samples();
             Rgb lightSum;
             for (int s = 0; s < samples; ++s) {
@@ -157,6 +165,7 @@ private:
 
     const Scene& scene_;
     const Shading& shading_;
+    const LightCaches* caches_;
     IndexMap map_;
     SpanWalker spans_;
     GridSampler density_;

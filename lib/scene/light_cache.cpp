@@ -1,4 +1,4 @@
-#include "render/light_cache.h"
+#include "scene/light_cache.h"
 
 #include <chrono>
 #include <string>
@@ -293,7 +293,7 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     }
     if (needsShadowMask) bytes += double(shadowShape.nodes());
     context.checkMemory(bytes, "the light caches (" + std::to_string(scene.lights.size()) + " lights, " +
-                                   megabytes(bytes) + "; render parameter shadow_cache = off renders without them)");
+                                   megabytes(bytes) + "; shadow_cache = off, a render and bake parameter, works without them)");
 
     Progress progress(context, "light cache", uint64_t(work));
     Builder builder(context, scene, settings, progress);
@@ -329,12 +329,14 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
 std::shared_ptr<const LightCaches> LightCacheStore::get(const Context& context, const Scene& scene,
                                                         const LightCacheSettings& settings) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!caches_ || !(settings_ == settings)) {
-        caches_.reset();  // release the old caches before building others
-        caches_ = LightCaches::build(context, scene, settings);
-        settings_ = settings;
-    }
-    return caches_;
+    for (size_t i = 0; i < kept_.size(); ++i)
+        if (kept_[i].first == settings) {
+            std::rotate(kept_.begin() + long(i), kept_.begin() + long(i) + 1, kept_.end());  // now the newest
+            return kept_.back().second;
+        }
+    if (kept_.size() >= kKept) kept_.erase(kept_.begin());  // release the oldest before building others
+    kept_.emplace_back(settings, LightCaches::build(context, scene, settings));
+    return kept_.back().second;
 }
 
 }  // namespace lg

@@ -8,7 +8,8 @@
 //   low frequency, like the multiple-scattering grid), from a fixed set of directions.
 // Depth rather than transmittance is interpolated: T = exp(-σ_t depth) is then exact for any
 // extinction and channel, and exponential falloff between nodes is followed exactly.
-// Immutable once built, so one instance serves every tile, thread and frame of its scene.
+// Immutable once built, so one instance serves every tile, thread and frame of its scene, and
+// both the bake (vertex lighting, the probes' next-event estimation) and the render read it.
 #pragma once
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 
 #include "core/lattice.h"
 #include "core/math.h"
+#include "scene/lights.h"
 
 namespace lg {
 
@@ -42,6 +44,17 @@ struct LightCache {
     enum class Kind { Depth, Environment } kind = Kind::Depth;
     Lattice<float> depth;       // Kind::Depth: world length x shadow density towards the light
     Lattice<Rgb> incident;      // Kind::Environment: Σ radiance/pdf · T over the directions / count
+
+    // The expected light value · T arriving at `world` (density index `index`) from `light`,
+    // the light this cache was built for: the shadowed sky light as gathered, or the light's
+    // own value at the point (exact, with its falloff) times e^{-σ_t depth}.
+    Rgb incidentAt(const Light& light, const Vec3& world, const double index[3], const Rgb& extinction) const {
+        if (kind == Kind::Environment) return incident.sample(index[0], index[1], index[2]);
+        const Rgb value = light.sample(world, 0, 0).value;
+        const float d = depth.sample(index[0], index[1], index[2]);
+        if (extinction.r == extinction.g && extinction.r == extinction.b) return value * std::exp(-extinction.r * d);
+        return value * Rgb(std::exp(-extinction.r * d), std::exp(-extinction.g * d), std::exp(-extinction.b * d));
+    }
 };
 
 class LightCaches {
@@ -61,16 +74,17 @@ private:
     double seconds_ = 0;
 };
 
-// A scene's caches, built on first use by whichever call needs them (others wait) and kept
-// while the settings stay the same. Thread-safe.
+// A scene's caches, built on first use by whichever call needs them (others wait). The caches
+// of the last kKept settings are kept, so that a bake and a render with other cache settings do
+// not rebuild each other's. Thread-safe.
 class LightCacheStore {
 public:
+    static constexpr size_t kKept = 2;
     std::shared_ptr<const LightCaches> get(const Context& context, const Scene& scene, const LightCacheSettings& settings);
 
 private:
     std::mutex mutex_;
-    LightCacheSettings settings_;
-    std::shared_ptr<const LightCaches> caches_;
+    std::vector<std::pair<LightCacheSettings, std::shared_ptr<const LightCaches>>> kept_;  // newest last
 };
 
 }  // namespace lg
