@@ -132,9 +132,9 @@ std::vector<ParamSpec> buildRegistry() {
                     "orders, L·P/(1 − albedo·P), P the chance it meets the medium again; 'conserve' — all "
                     "received light, as the original LightGraph."),
         stringParam("msg", "shadow_cache", "on",
-                    "on: the light at graph vertices and at the probes' collisions is read from the "
-                    "scene's light caches (those of the render parameter shadow_cache, built once at "
-                    "the default resolutions and shared with renders that use them); off: marched."),
+                    "on: the light at graph vertices is read from the scene's light caches (those of "
+                    "the render parameter shadow_cache, at its default resolutions, built once and shared "
+                    "with renders that use them); off: marched. The probes always march."),
         intParam("msg", "escape_directions", 16, 1, 1024,
                  "Directions per vertex that estimate the chance P of scattering again (energy_model escape)."),
         stringParam("msg", "calibration", "auto",

@@ -311,11 +311,14 @@ std::shared_ptr<const LightCaches> bakeCaches(const Context& context, const Scen
     return scene.lightCaches->get(context, scene, settings.lightCache);
 }
 
-BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSettings& settings,
-                     const LightCaches* caches) {
+// The probes march their shadow rays even when the vertices read the light caches: they are the
+// bake's measure of the truth. With cached next-event estimation their multiple scattering came
+// out 4-5% brighter on the thick clouds over four seeds (the coarse sky lattice smooths the
+// steep fall of sky light below a thick medium's surface), against 1-2% from marched rays.
+BakeProbes probeBake(const Context& context, const Scene& lights, const BakeSettings& settings) {
     BakeProbes out;
     if (!settings.calibration.enabled) return out;
-    out.probes = traceProbes(context, lights, settings.calibration, caches);
+    out.probes = traceProbes(context, lights, settings.calibration);
     const double ratio = out.probes.msToSingle();
     out.skip = !out.probes.positions.empty() && ratio < settings.skipBelow;
     if (out.skip) {
@@ -354,7 +357,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     using clock = std::chrono::steady_clock;
     checkCompatible(*graph.scene, *lights);
     const auto caches = bakeCaches(context, *lights, settings);
-    const BakeProbes probed = probeBake(context, *lights, settings, caches.get());
+    const BakeProbes probed = probeBake(context, *lights, settings);
     const int iterations = int(graph.iterations.size());
     std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
     std::vector<double> seconds(size_t(iterations) * 2, 0.0);
@@ -446,7 +449,7 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
     const auto t0 = clock::now();
     double radius = 0;
     auto grid = rasterize(context, volume, vertices, settings, radius);
-    const BakeProbes probed = probeBake(context, *scene, settings, bakeCaches(context, *scene, settings).get());
+    const BakeProbes probed = probeBake(context, *scene, settings);
     MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(scene, std::move(grid));
     applyProbes(context, *scene, probed, settings, raw, *msg);

@@ -65,10 +65,9 @@ float maxActiveValue(const openvdb::FloatGrid& grid) {
 // Probe positions and their walks through one scene's medium. One instance per thread.
 class ProbeTracer {
 public:
-    ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax,
-                const LightCaches* caches)
+    ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
         : settings_(settings), region_(region), grid_(*scene.volume->grids().density), density_(grid_),
-          walk_(scene, settings.step, settings.cutoff, caches), extinction_(scene.shading.extinction),
+          walk_(scene, settings.step, settings.cutoff), extinction_(scene.shading.extinction),
           densityMax_(walk_.medium()(densityMax)) {}
 
     // A position drawn in proportion to the medium's density (rejection from uniform draws in
@@ -263,8 +262,7 @@ double netRelativeRms(double sumSquares, double sumNoise, double sumReference, s
 
 }  // namespace
 
-ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings,
-                     const LightCaches* caches) {
+ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
     ProbeSet out;
     const auto& density = *lights.volume->grids().density;
@@ -279,7 +277,7 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     Progress progress(context, "calibrate", uint64_t(n));
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& range) {
-            ProbeTracer tracer(lights, settings, region, densityMax, caches);
+            ProbeTracer tracer(lights, settings, region, densityMax);
             for (int p = range.begin(); p != range.end(); ++p) {
                 if (!progress.advance(1)) return;
                 RandomStream rng(hashKey(settings.seed, kProbeSalt, uint64_t(p)));

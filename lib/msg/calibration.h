@@ -16,8 +16,6 @@
 
 namespace lg {
 
-class LightCaches;
-
 class ParamReader;
 struct MsgGrid;
 
@@ -83,9 +81,7 @@ struct ProbeSet {
 
 // Traces the probes through `lights` (the scene the MSG is baked for). Deterministic: each
 // probe draws from its own stream keyed by (seed, probe). Throws Cancelled.
-// `caches` (may be null): light caches for the walks' next-event estimation.
-ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings,
-                     const LightCaches* caches = nullptr);
+ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings);
 
 // Fits the correction of `grid` (the scene's raw MSG) to the probes — a smooth field in space,
 // which multiplies every voxel of `grid`, and a density response for the lookup (in the report).

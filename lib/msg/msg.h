@@ -35,8 +35,8 @@ struct BakeSettings {
     bool escapeEnergy = true;
     int escapeDirections = 16;
     CalibrationSettings calibration;  // path-traced probes that correct the grid (calibration.h)
-    // The light caches that vertex lighting and the probes' next-event estimation read (the
-    // render's defaults, so that one build serves both); disabled: shadow rays are marched.
+    // The light caches vertex lighting reads (the render's defaults, so that one build serves
+    // both); disabled: shadow rays are marched.
     LightCacheSettings lightCache;
     // The bake is skipped (an MSG of zeros) when the probes find multiple scattering below this
     // fraction of single scattering; 0 never skips.
