@@ -243,7 +243,11 @@ void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
         std::string parent;         // the key up to the current part, for messages
         const json* node = &scene;  // where the path stands so far in the scene, while it exists
         while (std::getline(parts, part, '.')) {
-            pointer += "/" + part;
+            // A key holds '/' or '~' literally: escaped as JSON pointers want (RFC 6901), or
+            // "a/99999999" would address an array element the index checks below never saw.
+            std::string token;
+            for (const char c : part) token += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+            pointer += "/" + token;
             // An array index may address an element or append one, never pad the array up to it
             // (lights.99999999=... would allocate that many nulls). Past the end of the document a
             // numeric part creates an array (as nlohmann's pointers do), which has no elements yet.

@@ -77,7 +77,9 @@ public:
     }
     // A uint32 length and that many bytes, as io::readString stores them.
     std::string string(const char* what) {
-        std::string text(read<uint32_t>(what), '\0');
+        const uint32_t length = read<uint32_t>(what);
+        mustFit(length, what);  // before allocating what the file claims (fuzz_vdb: 858 MB in 80 KB)
+        std::string text(length, '\0');
         readBytes(text.data(), text.size(), what);
         return text;
     }
@@ -106,8 +108,11 @@ public:
     [[noreturn]] void fault(const std::string& what) const { fail(Status::Format, label_ + ": " + what); }
 
 private:
-    void need(uint64_t n, const char* what) {
+    void mustFit(uint64_t n, const char* what) const {
         if (at_ > end_ || n > end_ - at_) fault(std::string(what) + " runs past the end of " + limit_);
+    }
+    void need(uint64_t n, const char* what) {
+        mustFit(n, what);
         at_ += n;
     }
     // Refills grow from 64 KB to 1 MB: a few descriptor or metadata lengths read little, a tree

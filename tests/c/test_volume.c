@@ -1,6 +1,8 @@
 /* Volumes: opening OpenVDB files (real Mantaflow data and generated fixtures), dense and
  * procedural construction, queries, and every way a file can be wrong. */
 #define LG_TEST_SHARED_CONTEXT
+#include <sys/resource.h>
+
 #include "test_util.h"
 
 
@@ -361,8 +363,23 @@ static void a_vdb_whose_chunk_would_overflow_openvdb_is_refused(void** state) {
                           LG_ERROR_NOT_FOUND, "no grid named 'density'");
 }
 
+/* A metadata type name claiming 858 MB in an 80 KB file: the layout check allocated and zeroed
+ * the claimed length before comparing it with the file (1.8 s, 858 MB for a file it refuses;
+ * fuzz_vdb's "slow unit"). The peak resident size must not move by anything like it. Runs first,
+ * while the process's peak is still small. */
+static void a_vdb_whose_metadata_type_claims_858MB_is_refused_without_allocating_it(void** state) {
+    struct rusage before, after;
+    (void)state;
+    getrusage(RUSAGE_SELF, &before);
+    expect_readers_refuse("vdb_metadata_type_claims_858MB.vdb", "a metadata type runs past the end of the file",
+                          LG_ERROR_FORMAT, "a metadata type runs past the end of the file");
+    getrusage(RUSAGE_SELF, &after);
+    assert_true(after.ru_maxrss - before.ru_maxrss < 300 * 1024); /* KB */
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(a_vdb_whose_metadata_type_claims_858MB_is_refused_without_allocating_it),
         cmocka_unit_test(opens_mantaflow_plume),
         cmocka_unit_test(selects_the_emission_grid_by_name),
         cmocka_unit_test(inspects_a_file),

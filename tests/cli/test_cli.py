@@ -80,6 +80,8 @@ def test_set_overrides_values(tmp_path):
     ("lights.99999999999.intensity=1", "index 99999999999 is past the end of 'lights' (size 1)"),
     ("lights.5.intensity=1", "index 5 is past the end of 'lights' (size 1)"),
     ("extra.list.45777777777=1", "index 45777777777 is past the end of 'extra.list' (size 0)"),
+    # Found by fuzz_scene (issue 20's harness): a '/' in a key split it into pointer tokens.
+    ("extra/99999999999=1", "extra/99999999999: unknown section"),
     ("render.samples=1e300", "render.samples: expected an integer"),
     ("render.samples=18446744073709551615", "render.samples: expected an integer"),
     ("lights.0.intensity=1e999", "lights[0].intensity: expected a number"),
