@@ -200,6 +200,11 @@ RgbImage readRgbImage(const std::string& path) {
         std::ifstream probe(path, std::ios::binary);
         if (!probe) fail(Status::Io, "cannot open image '" + path + "' for reading");
     }
+    // OIIO tries every reader on a file it cannot place, and some read on and on: a device or a
+    // pipe (/dev/zero) hung there.
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        fail(Status::Io, "image '" + path + "' is not a regular file");
     auto in = OIIO::ImageInput::open(path);
     if (!in) fail(Status::Format, "'" + path + "' is not an image OpenImageIO can read: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();

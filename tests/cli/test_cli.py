@@ -142,6 +142,18 @@ def test_scene_files_over_the_size_limit_are_refused(tmp_path):
     assert run("render", tmp_path, "-q").returncode == 1  # a directory
 
 
+@pytest.mark.parametrize("path, fragment", [
+    ("/dev/zero", "is not a regular file"),  # OIIO's readers used to read it for ever
+    (".", "is not a regular file"),
+    ("absent.exr", "cannot open image"),
+])
+def test_bad_environment_maps_are_errors(tmp_path, path, fragment):
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "lights": [{"type": "environment", "map": path}]})
+    result = run("render", scene, "-o", tmp_path / "x.exr", "-q")
+    assert result.returncode == 1, result.stderr
+    assert "lights[0]" in result.stderr and fragment in result.stderr, result.stderr
+
+
 def test_output_paths_are_checked_before_any_work(tmp_path):
     cache = tmp_path / "ms.vdb"
     scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"cache": str(cache)}})
