@@ -11,6 +11,14 @@ using nlohmann::json;
 
 namespace {
 
+// A value as a message shows it: invalid UTF-8 (a `--set` value that is not JSON is kept as raw
+// bytes) replaced rather than thrown on, and long values cut short.
+std::string shown(const json& value) {
+    std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
+    if (text.size() > 200) text = text.substr(0, 200) + "...";
+    return text;
+}
+
 [[noreturn]] void bad(const std::string& where, const std::string& path, const std::string& why) {
     throw Failure{where + ": " + (path.empty() ? "" : path + ": ") + why, LG_ERROR_INVALID_ARGUMENT};
 }
@@ -53,7 +61,7 @@ void setParam(Params& params, const std::string& scope, const std::string& name,
         bad(where, path, lg_last_error());
     }
     const auto expect = [&](bool ok, const char* what) {
-        if (!ok) bad(where, path, "expected " + std::string(what) + ", got " + value.dump());
+        if (!ok) bad(where, path, "expected " + std::string(what) + ", got " + shown(value));
     };
     lg_status status = LG_OK;
     switch (it->second) {
@@ -88,7 +96,7 @@ void setParam(Params& params, const std::string& scope, const std::string& name,
 }
 
 void requireObject(const json& value, const std::string& where, const std::string& path) {
-    if (!value.is_object()) bad(where, path, "expected an object, got " + value.dump());
+    if (!value.is_object()) bad(where, path, "expected an object, got " + shown(value));
 }
 
 // Fills `params` with every key of `object` except `structural` ones, for `scope`.
@@ -109,7 +117,7 @@ std::string resolve(const std::string& baseDir, const std::string& path) {
 
 std::string stringAt(const json& object, const char* key, const std::string& where, const std::string& path) {
     const json& v = object.at(key);
-    if (!v.is_string()) bad(where, path + "." + key, "expected a string, got " + v.dump());
+    if (!v.is_string()) bad(where, path + "." + key, "expected a string, got " + shown(v));
     return v.get<std::string>();
 }
 
@@ -337,7 +345,7 @@ SceneSetup buildScene(lg_context* context, const json& scene, const std::string&
         if (!render.contains(key)) return fallback;
         const json& v = render[key];
         if (!v.is_number_integer() || v.get<int64_t>() < 1 || v.get<int64_t>() > 65536)
-            bad(where, std::string("render.") + key, "expected an integer from 1 to 65536, got " + v.dump());
+            bad(where, std::string("render.") + key, "expected an integer from 1 to 65536, got " + shown(v));
         return int(v.get<int64_t>());
     };
     setup.width = dimension("width", 960);

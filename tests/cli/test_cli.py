@@ -83,6 +83,9 @@ def test_set_overrides_values(tmp_path):
     # Found by fuzz_scene (issue 20's harness): a '/' in a key split it into pointer tokens.
     ("extra/99999999999=1", "extra/99999999999: unknown section"),
     ("render.samples=1e300", "render.samples: expected an integer"),
+    # Found by fuzz_scene: a value that is not JSON is a raw string, which may not be UTF-8;
+    # showing it in the message threw (type_error 316) and aborted.
+    ("shading=\udca1x", "shading: expected an object"),
     ("render.samples=18446744073709551615", "render.samples: expected an integer"),
     ("lights.0.intensity=1e999", "lights[0].intensity: expected a number"),
     ("render.samples=" + "[" * 50000 + "]" * 50000, "nested deeper than 256 levels"),
