@@ -115,3 +115,15 @@ def test_a_static_sequence_bakes_once_and_reuses_the_cached_msg(client, cloud, t
     again, counts = farm.render_sequence(client, frames[:1], cache_dir=tmp / "cache", iterations=3)
     assert counts == {"baked": 0, "cached": 1}
     assert again[0]["beauty"].tobytes() == images[0]["beauty"].tobytes()
+
+
+def test_the_farm_command_line_checks_its_outputs_before_reaching_the_cluster(tmp, capsys):
+    """A missing output directory fails at once: the scheduler address below does not exist,
+    so reaching the cluster first would fail differently (or wait for it)."""
+    import json
+
+    scene = tmp / "scene.json"
+    scene.write_text(json.dumps({"volume": {"procedural": "cloud", "resolution": 16}}))
+    for output, code, fragment in [(tmp / "missing" / "x.exr", 1, "does not exist"), (tmp / "x.xyz", 2, "'.xyz'")]:
+        assert farm.main(["render", str(scene), "--dask", "tcp://127.0.0.1:9", "-o", str(output), "-q"]) == code
+        assert fragment in capsys.readouterr().err

@@ -108,6 +108,15 @@ def test_the_gil_is_released_while_a_frame_renders(context, reference_scene):
     assert ticks >= 5
 
 
+def test_check_image_path_refuses_what_write_image_would_and_writes_nothing(context, tmp):
+    lg.check_image_path(tmp / "ok.exr", context=context)
+    assert not (tmp / "ok.exr").exists()
+    with pytest.raises(lg.LightGraphIOError, match="does not exist"):
+        lg.check_image_path(tmp / "missing" / "x.exr", context=context)
+    with pytest.raises(lg.InvalidArgumentError, match="'.xyz'"):
+        lg.check_image_path(tmp / "x.xyz", context=context)
+
+
 def test_write_image_round_trips_through_openexr(context, reference_scene, tmp):
     import OpenEXR
 

@@ -18,7 +18,7 @@ from .errors import (CancelledError, ClosedError, FormatError, InternalError, In
 from .multiple import Graph, IterationStats, Msg
 from .params import ParamInfo, parameters
 from .progress import TqdmProgress
-from .render import AOVS, allocate, render, render_tile, write_image
+from .render import AOVS, allocate, check_image_path, render, render_tile, write_image
 from .scene import (Camera, DistantLight, EnvironmentLight, GridInfo, Light, PointLight, Scene, Volume,
                     inspect_vdb)
 
@@ -31,5 +31,5 @@ __all__ = [
     "FormatError", "Graph", "GridInfo", "InternalError", "InvalidArgumentError", "IterationStats", "Light",
     "LightGraphError", "LightGraphIOError", "LogCallback", "Msg", "NotFoundError", "OutOfMemoryError",
     "ParamInfo", "PointLight", "ProgressCallback", "Scene", "TqdmProgress", "UnsupportedError", "Volume",
-    "allocate", "inspect_vdb", "parameters", "render", "render_tile", "version_info", "write_image",
+    "allocate", "check_image_path", "inspect_vdb", "parameters", "render", "render_tile", "version_info", "write_image",
 ]

@@ -270,7 +270,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     import time
 
     from .errors import LightGraphError
-    from .render import write_image
+    from .render import check_image_path, write_image
     from .scenefile import load
 
     parser = argparse.ArgumentParser(prog="lightgraph render --dask", description="Render a scene file on a Dask cluster")
@@ -293,6 +293,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
     try:
         spec = load(args.scene, args.set)
+        exr = Path(args.output) if args.output else (spec.exr or Path(args.scene).with_suffix(".exr"))
+        preview = Path(args.preview) if args.preview else spec.preview
+        for path in (exr, preview):  # before the cluster does any work, as the command line does
+            if path:
+                check_image_path(path)
         start = time.perf_counter()
         with Client(args.dask) as client:
             msg = None
@@ -308,9 +313,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             images = render_frame(client, spec.scene, spec.camera, spec.width, spec.height, msg=msg,
                                   aovs=("beauty", "single", "multiple", "emission"), tile_size=args.tile_size,
                                   progress=progress, **spec.render)
-        exr = Path(args.output) if args.output else (spec.exr or Path(args.scene).with_suffix(".exr"))
         write_image(exr, images, **spec.image)
-        preview = Path(args.preview) if args.preview else spec.preview
         if preview:
             write_image(preview, {"beauty": images["beauty"]})
         if not args.quiet:

@@ -78,6 +78,13 @@ def render(scene: Scene, camera: Camera, width: int, height: int, *, aovs: Seque
     return images
 
 
+def check_image_path(path: PathLike, *, context: Optional[Context] = None) -> None:
+    """Raises what write_image would raise for `path` — no image writer for its extension
+    (InvalidArgumentError), its directory missing or not writable (LightGraphIOError) — and
+    writes nothing: call it before a long render (lg_image_check_path)."""
+    resolve(context).call(lib.lg_image_check_path, os.fsencode(path))
+
+
 def write_image(path: PathLike, images: Mapping[str, np.ndarray], *, context: Optional[Context] = None,
                 **params: Any) -> None:
     """Writes whole-frame AOVs: .exr with every AOV as a layer; .png/.jpg the beauty AOV through
