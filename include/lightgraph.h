@@ -373,7 +373,10 @@ LG_API lg_status lg_graph_write_ply(const lg_graph* graph, const lg_msg* msg, si
 /* Bakes an MSG from a graph, lit by the lights of `scene` (NULL: the graph's scene). The scene
  * must share the graph's volume handle's volume and its density_scale, density_max,
  * shadow_density_scale, absorption and scattering. Parameters (scope "msg"): grid_factor,
- * points_per_kernel, ... params may be NULL.
+ * points_per_kernel, ... params may be NULL. With shadow_cache "on" (default) vertex lighting
+ * reads the scene's light caches, built here if no render has built them yet (counted against
+ * the context's memory limit like the bake: above it, INVALID_ARGUMENT naming their size) and
+ * kept with the scene for later renders.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT; LG_ERROR_CANCELLED. Since 0.1. */
 LG_API lg_status lg_msg_bake(lg_context* context, const lg_graph* graph, const lg_scene* scene,
                              const lg_params* params, lg_msg** out);
