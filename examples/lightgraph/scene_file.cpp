@@ -260,7 +260,7 @@ void applyOverrides(json& scene, const std::vector<std::string>& overrides) {
             // (lights.99999999=... would allocate that many nulls). Past the end of the document a
             // numeric part creates an array (as nlohmann's pointers do), which has no elements yet.
             const bool digits = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
-            if (!node && digits && part != "0")
+            if ((!node || node->is_null()) && digits && part != "0")  // a null becomes an array here
                 throw Failure{"--set '" + o + "': index " + part + " is past the end of '" + parent + "' (size 0)",
                               LG_ERROR_INVALID_ARGUMENT};
             if (node && node->is_array()) {

@@ -135,6 +135,15 @@ def test_fuzz_regression_scenes_are_input_errors(tmp_path, name):
     assert f"{name}:" in result.stderr
 
 
+def test_an_index_under_a_null_value_is_refused(tmp_path):
+    """Found by fuzz_scene: an index below a null value made nlohmann turn the null into an
+    array padded up to the index (std::bad_alloc)."""
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "description": None})
+    result = run("render", scene, "-o", tmp_path / "x.exr", "-q", "--set", "description.18446744073709=1")
+    assert result.returncode == 2, result.stderr
+    assert "index 18446744073709 is past the end of 'description' (size 0)" in result.stderr
+
+
 def test_scene_files_over_the_size_limit_are_refused(tmp_path):
     huge = tmp_path / "huge.json"
     with open(huge, "wb") as f:
