@@ -141,9 +141,9 @@ std::vector<ParamSpec> buildRegistry() {
                     "Path-traced probes that measure the multiple scattering the grid should hold and "
                     "correct it in space: 'probes', 'off', or 'auto' (probes with energy_model escape, "
                     "off with conserve)."),
-        intParam("msg", "probes", 8192, 16, 1000000,
+        intParam("msg", "probes", 16384, 16, 1000000,
                  "Probe positions (drawn in proportion to density), each estimated by two random walks."),
-        intParam("msg", "probe_kernel", 128, 2, 1000000,
+        intParam("msg", "probe_kernel", 192, 2, 1000000,
                  "Probes under the correction's Gaussian kernel, on average: larger is smoother and "
                  "less noisy, smaller follows the probes more closely."),
         stringParam("msg", "probe_weighting", "visible",
@@ -152,7 +152,7 @@ std::vector<ParamSpec> buildRegistry() {
         intParam("msg", "probe_density_knots", 8, 0, 64,
                  "Knots of the lookup's density response the probes fit (log-density, from the 2% to the "
                  "98% quantile of the probes' densities); 0 fits none."),
-        floatParam("msg", "probe_step", 1.0, 0.05, 1e4, false,
+        floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
         floatParam("msg", "skip_below", 0.01, 0, 1, false,
                    "Skip the bake (an MSG of zeros, with a log line) when the probes find multiple "

@@ -344,7 +344,7 @@ void applyProbes(const Context& context, const Scene& lights, const BakeProbes& 
     msg.calibration = calibrateMsg(context, lights, probed.probes, grid, settings.calibration);
     const CalibrationReport& r = msg.calibration;
     std::ostringstream line;
-    line << "bake: " << r.probes << " probes in " << r.seconds << " s; graph estimate x" << r.graphRatio.luminance()
+    line << "bake: " << r.probes << " probes in " << r.seconds << " s (walks " << probed.probes.seconds << " s); graph estimate x" << r.graphRatio.luminance()
          << " of the probes' multiple scattering (relative error " << r.graphError << "), corrected: relative error "
          << r.estimatedError << ", energy +/-" << r.energyError << "; multiple/single scattering " << r.msToSingle;
     context.log(LogLevel::Info, line.str());

@@ -54,6 +54,9 @@ constexpr uint64_t kProbeSalt = 0x70726f6265ULL;  // "probe"
 // Draws per probe before it is given up: an accepted position keeps the exact distribution
 // whatever the cap, which only bounds the cost where almost nothing is visible (opaque media).
 constexpr int kPlacementAttempts = 256;
+// One shadow ray per light at each collision: a walk averages over many collisions already, so
+// a light's own sample count (set for the render's noise) would mostly multiply the cost.
+constexpr int kShadowRaysPerLight = 1;
 
 // Largest raw value of the grid's active voxels and tiles.
 float maxActiveValue(const openvdb::FloatGrid& grid) {
@@ -67,7 +70,7 @@ class ProbeTracer {
 public:
     ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
         : settings_(settings), region_(region), grid_(*scene.volume->grids().density), density_(grid_),
-          walk_(scene, settings.step, settings.cutoff), extinction_(scene.shading.extinction),
+          walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
           densityMax_(walk_.medium()(densityMax)) {}
 
     // A position drawn in proportion to the medium's density (rejection from uniform draws in
@@ -110,70 +113,25 @@ private:
     float densityMax_;
 };
 
-// Gaussian kernel sums of the probes' fluence and of the graph's estimate around a point.
-struct KernelSums {
-    Rgb fluence, graph;
-};
-
-class CorrectionField {
+// The Gaussian kernel the correction is smoothed with (weight 0.1 at its radius, as the MSG
+// kernel), over the probes' positions.
+class ProbeKernel {
 public:
-    CorrectionField(const std::vector<Vec3>& positions, const std::vector<Rgb>& fluence, const std::vector<Rgb>& graph,
-                    double radius, double priorProbes)
-        : positions_(positions), fluence_(fluence), graph_(graph), radius_(radius), near_(bounds(positions, 0),
-                                                                                           bounds(positions, 1), radius) {
-        twoSigma2_ = -radius * radius / std::log(0.1);  // weight 0.1 at the radius, as the MSG kernel
+    ProbeKernel(const std::vector<Vec3>& positions, double radius)
+        : positions_(positions), radius_(radius), near_(bounds(positions, 0), bounds(positions, 1), radius) {
+        twoSigma2_ = -radius * radius / std::log(0.1);
         for (size_t p = 0; p < positions.size(); ++p) near_.insert(positions[p], int32_t(p));
-        Rgb sumFluence, sumGraph;
-        for (size_t p = 0; p < positions.size(); ++p) {
-            sumFluence += fluence[p];
-            sumGraph += graph[p];
-        }
-        const float n = float(positions.size());
-        for (int c = 0; c < 3; ++c) {
-            globalRatio_[c] = sumGraph[c] > 0 ? sumFluence[c] / sumGraph[c] : 1.0f;
-            priorGraph_[c] = float(priorProbes) * sumGraph[c] / n;
-        }
     }
 
-    KernelSums sums(const Vec3& x) const {
-        KernelSums s;
+    // f(q, w) for every probe q closer to x than the radius, w its kernel weight.
+    template <typename F>
+    void forEach(const Vec3& x, F&& f) const {
         const double r2 = radius_ * radius_;
-        near_.near(x, radius_, [&](int32_t p) {
-            const Vec3 d = positions_[size_t(p)] - x;
+        near_.near(x, radius_, [&](int32_t q) {
+            const Vec3 d = positions_[size_t(q)] - x;
             const double d2 = dot(d, d);
-            if (!(d2 < r2)) return;
-            const float w = float(std::exp(-d2 / twoSigma2_));
-            s.fluence += fluence_[size_t(p)] * w;
-            s.graph += graph_[size_t(p)] * w;
+            if (d2 < r2) f(size_t(q), float(std::exp(-d2 / twoSigma2_)));
         });
-        return s;
-    }
-
-    // Relative standard error of the local ratio's numerator at x from the probes' noise
-    // variances (luminance): what the probes' noise leaves in the correction there.
-    double relativeNoise(const Vec3& x, const std::vector<float>& variance) const {
-        double weighted = 0, sum = 0;
-        const double r2 = radius_ * radius_;
-        near_.near(x, radius_, [&](int32_t p) {
-            const Vec3 d = positions_[size_t(p)] - x;
-            const double d2 = dot(d, d);
-            if (!(d2 < r2)) return;
-            const double w = std::exp(-d2 / twoSigma2_);
-            weighted += w * w * variance[size_t(p)];
-            sum += w * fluence_[size_t(p)].luminance();
-        });
-        return sum > 0 ? std::sqrt(weighted) / sum : 0.0;
-    }
-
-    // The local ratio, shrunk towards the global one where few probes are near.
-    Rgb correction(const KernelSums& s) const {
-        Rgb c;
-        for (int k = 0; k < 3; ++k) {
-            const float prior = priorGraph_[k];
-            const float den = s.graph[k] + prior;
-            c[k] = den > 0 ? (s.fluence[k] + globalRatio_[k] * prior) / den : globalRatio_[k];
-        }
-        return c;
     }
 
 private:
@@ -185,11 +143,70 @@ private:
     }
 
     const std::vector<Vec3>& positions_;
-    const std::vector<Rgb>& fluence_;
-    const std::vector<Rgb>& graph_;
     double radius_, twoSigma2_ = 1;
     PointGrid near_;
+};
+
+// The correction from kernel sums of the probes' fluence F and of the lookup G around a point:
+// their local ratio, shrunk towards the global one by `priorProbes` probes' worth of the mean
+// lookup where few probes are near.
+class Shrinkage {
+public:
+    Shrinkage(const std::vector<Rgb>& fluence, const std::vector<Rgb>& graph, double priorProbes) {
+        Rgb sumFluence, sumGraph;
+        for (size_t p = 0; p < fluence.size(); ++p) {
+            sumFluence += fluence[p];
+            sumGraph += graph[p];
+        }
+        const float n = float(std::max<size_t>(fluence.size(), 1));
+        for (int c = 0; c < 3; ++c) {
+            globalRatio_[c] = sumGraph[c] > 0 ? sumFluence[c] / sumGraph[c] : 1.0f;
+            priorGraph_[c] = float(priorProbes) * sumGraph[c] / n;
+        }
+    }
+
+    Rgb operator()(const Rgb& fluence, const Rgb& graph) const {
+        Rgb c;
+        for (int k = 0; k < 3; ++k) {
+            const float den = graph[k] + priorGraph_[k];
+            c[k] = den > 0 ? (fluence[k] + globalRatio_[k] * priorGraph_[k]) / den : globalRatio_[k];
+        }
+        return c;
+    }
+
+private:
     Rgb globalRatio_, priorGraph_;
+};
+
+// Knots of a density response as hat functions: probe p's lookup is base[p] x (the factors of
+// knots k[p] and k[p] + 1, weighted 1 - t[p] and t[p]). With no response, one knot of factor 1.
+struct KnotWeights {
+    size_t count = 1;
+    std::vector<size_t> k;
+    std::vector<float> t;
+
+    KnotWeights(const DensityResponse& r, const std::vector<float>& rho)
+        : count(r.empty() ? 1 : r.factor.size()), k(rho.size(), 0), t(rho.size(), 0.0f) {
+        if (!r.empty())
+            for (size_t p = 0; p < rho.size(); ++p) r.locate(rho[p], k[p], t[p]);
+    }
+};
+
+// Kernel sums at every probe that the fit's rounds share, so that refitting the density
+// response costs no further pass over the probes' neighbours: the probes' fluence, the lookup
+// without its response split by knot (what each knot's factor multiplies), and Σ w² × the
+// probes' noise variance (luminance).
+struct ProbeSums {
+    std::vector<Rgb> fluence, byKnot;  // byKnot[p * knots + k]
+    std::vector<double> noise;
+    size_t knots = 1;
+
+    Rgb graph(size_t p, const DensityResponse& r) const {
+        if (r.empty()) return byKnot[p];
+        Rgb g;
+        for (size_t k = 0; k < knots; ++k) g += byKnot[p * knots + k] * r.factor[k];
+        return g;
+    }
 };
 
 // Knots evenly spaced in log density between the 2% and 98% quantiles of the probes' densities,
@@ -214,26 +231,26 @@ DensityResponse initialResponse(const std::vector<float>& rho, int knots) {
 // One multiplicative update of the response's factors: at each knot, the probes' fluence over
 // what the current fit predicts, both under the knot's hat function, shrunk towards no change by
 // `prior` probes' worth; then rescaled so that the lookup keeps its mean over the probes.
-void refitResponse(DensityResponse& r, const std::vector<float>& rho, const std::vector<Rgb>& fluence,
-                   const std::vector<float>& predicted, const std::vector<Rgb>& base, double prior) {
+void refitResponse(DensityResponse& r, const KnotWeights& hats, const std::vector<float>& rho,
+                   const std::vector<Rgb>& fluence, const std::vector<float>& predicted, const std::vector<Rgb>& base,
+                   double prior) {
     const size_t knots = r.factor.size();
     std::vector<double> measured(knots, 0.0), fitted(knots, 0.0);
     double meanPredicted = 0;
     for (size_t p = 0; p < rho.size(); ++p) {
         meanPredicted += predicted[p];
-        const float x = std::log(std::max(rho[p], 1e-30f));
-        const float step = r.logDensity[1] - r.logDensity[0];
-        const float u = std::clamp((x - r.logDensity[0]) / step, 0.0f, float(knots - 1));
-        const size_t k = std::min(size_t(u), knots - 2);
-        const double t = double(u) - double(k);
+        const size_t k = hats.k[p];
+        const double t = hats.t[p];
         measured[k] += (1 - t) * fluence[p].luminance();
         measured[k + 1] += t * fluence[p].luminance();
         fitted[k] += (1 - t) * predicted[p];
         fitted[k + 1] += t * predicted[p];
     }
     meanPredicted /= double(rho.size());
-    for (size_t k = 0; k < knots; ++k)
-        r.factor[k] *= float((measured[k] + prior * meanPredicted) / (fitted[k] + prior * meanPredicted));
+    for (size_t k = 0; k < knots; ++k) {
+        const double lookup = fitted[k] + prior * meanPredicted;  // 0 where the lookup is 0: nothing to scale
+        if (lookup > 0) r.factor[k] *= float((measured[k] + prior * meanPredicted) / lookup);
+    }
     double before = 0, after = 0;
     for (size_t p = 0; p < rho.size(); ++p) {
         before += base[p].luminance();
@@ -347,20 +364,42 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
                                    std::min(grid.grid->voxelSize().x(), ballRadius(kMaxBallProbes * kernel)));
 
     // The field in space and the response in density, fitted in turn: each absorbs what the
-    // other leaves of the ratio between the probes and the lookup.
+    // other leaves of the ratio between the probes and the lookup. The kernel sums at the probes
+    // are taken once, split by the response's knots; each round then costs O(probes x knots).
     DensityResponse response = initialResponse(rho, settings.densityKnots);
+    const KnotWeights hats(response, rho);
+    std::vector<float> noiseLuminance(n);
+    for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
+    const ProbeKernel kernelOfProbes(probes.positions, radius);
+    ProbeSums sums;
+    sums.knots = hats.count;
+    sums.fluence.resize(n);
+    sums.byKnot.resize(n * hats.count);
+    sums.noise.resize(n);
+    forEachProbe(context, n, [&](size_t p) {
+        Rgb* byKnot = &sums.byKnot[p * hats.count];
+        double noiseSum = 0;
+        kernelOfProbes.forEach(probes.positions[p], [&](size_t q, float w) {
+            sums.fluence[p] += fluence[q] * w;
+            const size_t k = hats.k[q];
+            const float t = hats.t[q];
+            byKnot[k] += base[q] * (w * (1 - t));
+            if (t > 0) byKnot[k + 1] += base[q] * (w * t);
+            noiseSum += double(w) * double(w) * double(noiseLuminance[q]);
+        });
+        sums.noise[p] = noiseSum;
+    });
     const int rounds = response.empty() ? 0 : 3;
+    std::vector<float> predicted(n);
     for (int round = 0; round < rounds; ++round) {
         for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
-        const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
-        std::vector<float> predicted(n);
-        forEachProbe(context, n, [&](size_t p) {
-            predicted[p] = (field.correction(field.sums(probes.positions[p])) * graph[p]).luminance();
-        });
-        refitResponse(response, rho, fluence, predicted, base, settings.priorProbes);
+        const Shrinkage shrink(fluence, graph, settings.priorProbes);
+        for (size_t p = 0; p < n; ++p)
+            predicted[p] = (shrink(sums.fluence[p], sums.graph(p, response)) * graph[p]).luminance();
+        refitResponse(response, hats, rho, fluence, predicted, base, settings.priorProbes);
     }
     for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
-    const CorrectionField field(probes.positions, fluence, graph, radius, settings.priorProbes);
+    const Shrinkage shrink(fluence, graph, settings.priorProbes);
     report.response = response;
 
     // Self-assessment: leave-one-out residuals at the probes (luminance), net of their own noise.
@@ -373,16 +412,15 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     Rgb global(1.0f);
     for (int c = 0; c < 3; ++c)
         if (sumBase[c] > 0) global[c] = sumRawFluence[c] / sumBase[c];
-    std::vector<float> noiseLuminance(n);
-    for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
+    // Leave-one-out: the probe's own weight (1) out of its sums. The correction's noise there:
+    // the relative standard error of the sum of fluence under the kernel.
     std::vector<double> fitted(n), correctionNoise(n);
-    forEachProbe(context, n, [&](size_t p) {
-        KernelSums s = field.sums(probes.positions[p]);  // leave-one-out: the probe's own weight (1) out
-        s.fluence = s.fluence - fluence[p];
-        s.graph = s.graph - graph[p];
-        fitted[p] = (field.correction(s) * graph[p]).luminance();
-        correctionNoise[p] = field.relativeNoise(probes.positions[p], noiseLuminance);
-    });
+    for (size_t p = 0; p < n; ++p) {
+        const Rgb own = shrink(sums.fluence[p] - fluence[p], sums.graph(p, response) - graph[p]);
+        fitted[p] = (own * graph[p]).luminance();
+        const double under = sums.fluence[p].luminance();
+        correctionNoise[p] = under > 0 ? std::sqrt(sums.noise[p]) / under : 0.0;
+    }
     double sumCorrectionNoise = 0;  // Σ φ (relative noise)², for the fluence-weighted mean
     for (size_t p = 0; p < n; ++p) {
         const double phi = fluence[p].luminance(), scaled = (global * base[p]).luminance();
@@ -411,7 +449,12 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
             for (auto v = leaf.beginValueOn(); v; ++v) {
                 const openvdb::Coord c = v.getCoord();
-                const Rgb k = field.correction(field.sums(Vec3(c.x() * h, c.y() * h, c.z() * h)));
+                Rgb underFluence, underGraph;
+                kernelOfProbes.forEach(Vec3(c.x() * h, c.y() * h, c.z() * h), [&](size_t q, float w) {
+                    underFluence += fluence[q] * w;
+                    underGraph += graph[q] * w;
+                });
+                const Rgb k = shrink(underFluence, underGraph);
                 const openvdb::Vec3s m = *v;
                 v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
             }

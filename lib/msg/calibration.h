@@ -27,24 +27,40 @@ struct DensityResponse {
     std::vector<float> logDensity, factor;  // increasing knots and the factor at each
 
     bool empty() const { return logDensity.empty(); }
+
+    // Where rho falls between knots: the factor there is (1 - t) factor[k] + t factor[k + 1]
+    // (t = 0 at and below the first knot, t = 1 at and above the last). Needs two knots or more.
+    void locate(float rho, size_t& k, float& t) const {
+        const float x = std::log(std::max(rho, 1e-30f));
+        if (x <= logDensity.front()) {
+            k = 0, t = 0;
+            return;
+        }
+        if (x >= logDensity.back()) {
+            k = logDensity.size() - 2, t = 1;
+            return;
+        }
+        k = 1;
+        while (x > logDensity[k]) ++k;
+        t = (x - logDensity[k - 1]) / (logDensity[k] - logDensity[k - 1]);
+        --k;
+    }
+
     float operator()(float rho) const {
         if (logDensity.empty()) return 1.0f;
-        const float x = std::log(std::max(rho, 1e-30f));
-        if (x <= logDensity.front()) return factor.front();
-        if (x >= logDensity.back()) return factor.back();
-        size_t k = 1;
-        while (x > logDensity[k]) ++k;
-        const float t = (x - logDensity[k - 1]) / (logDensity[k] - logDensity[k - 1]);
-        return factor[k - 1] + (factor[k] - factor[k - 1]) * t;
+        size_t k;
+        float t;
+        locate(rho, k, t);
+        return t == 1 ? factor[k + 1] : factor[k] + (factor[k + 1] - factor[k]) * t;
     }
 };
 
 struct CalibrationSettings {
     bool enabled = true;
-    int probes = 8192;         // probe positions; each is estimated by two independent walks
-    int kernelProbes = 128;    // probes under the correction kernel, on average
+    int probes = 16384;        // probe positions; each is estimated by two independent walks
+    int kernelProbes = 192;    // probes under the correction kernel, on average
     double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
-    double step = 1;           // free-flight and shadow-ray step, in density voxels
+    double step = 2;           // free-flight and shadow-ray step, in density voxels
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
     bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)

@@ -45,8 +45,11 @@ public:
     // roulette below transmittance `cutoff`. The medium is the shadow rays' (density_scale ·
     // shadow_density_scale, clamped), the one light crosses between scattering events.
     // `caches` (may be null): the scene's light caches, read instead of shadow rays to the lights.
-    MediumWalk(const Scene& scene, double step, float cutoff, const LightCaches* caches = nullptr)
-        : scene_(scene), shading_(scene.shading), caches_(caches), map_(*scene.volume->grids().density),
+    // `samplesPerLight`: shadow rays per marched light and collision; 0 takes each light's own.
+    MediumWalk(const Scene& scene, double step, float cutoff, const LightCaches* caches = nullptr,
+               int samplesPerLight = 0)
+        : scene_(scene), shading_(scene.shading), caches_(caches), samplesPerLight_(samplesPerLight),
+          map_(*scene.volume->grids().density),
           spans_(scene.volume->grids().densitySpans.get()), density_(*scene.volume->grids().density),
           medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
           shadows_(*scene.volume, medium_, step * scene.volume->voxelSize(), minPositiveComponent(shading_.extinction),
@@ -73,7 +76,7 @@ public:
                 sum += cache->incidentAt(*light, p, at, shading_.extinction);
                 continue;
             }
-            const int samples = light->samples();
+            const int samples = samplesPerLight_ > 0 ? samplesPerLight_ : light->samples();
             Rgb lightSum;
             for (int s = 0; s < samples; ++s) {
                 const float u1 = rng.uniform(), u2 = rng.uniform();
@@ -129,8 +132,10 @@ private:
     }
 
     // Marches until the density depth reaches `target`: the world distance t of the collision and
-    // the density there, or false when the ray leaves the medium first. Density is constant over
-    // each jittered step.
+    // the density there, or false when the ray leaves the medium first. The density sampled at
+    // offset + k·step stands for the cell [k·step, (k + 1)·step] it is jittered in (unbiased
+    // depth), and the collision lies in that cell: a cell centred on the sample instead would
+    // start behind the origin for the first sample and put collisions at the origin itself.
     bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, RandomStream& rng,
                     double& t, float& rho) {
         if (!(sigmaMean_ > 0)) return false;
@@ -144,7 +149,7 @@ private:
                 if (r <= 0) continue;
                 const double segment = double(r) * step_;
                 if (depth + segment >= target) {
-                    t = std::max(0.0, s - 0.5 * step_ + (target - depth) / double(r));
+                    t = (s - offset) + (target - depth) / double(r);
                     rho = r;
                     return true;
                 }
@@ -166,6 +171,7 @@ private:
     const Scene& scene_;
     const Shading& shading_;
     const LightCaches* caches_;
+    int samplesPerLight_;
     IndexMap map_;
     SpanWalker spans_;
     GridSampler density_;

@@ -592,7 +592,7 @@ static void probes_report_the_bake_quality(void** state) {
         LG_CHECK(lg_msg_quality(msg, figures[i], &value[i]));
         assert_true(isfinite(value[i]) && value[i] >= 0);
     }
-    assert_true(value[0] == 8192);               /* the default probe count: all placed */
+    assert_true(value[0] == 16384);               /* the default probe count: all placed */
     assert_true(value[1] > 0 && value[1] < 1);   /* estimated_error */
     assert_true(value[2] > 0 && value[2] < 0.2); /* energy_error */
     assert_true(value[3] > 0);                   /* graph_ratio */
