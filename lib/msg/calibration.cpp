@@ -331,21 +331,21 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const auto& densityGrid = *lights.volume->grids().density;
     std::vector<Rgb> fluence(n), base(n), graph(n), noise(n);
     std::vector<float> rho(n);
+    GridSampler density(densityGrid);
+    for (size_t p = 0; p < n; ++p) {
+        rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(toVdb(probes.positions[p]))));
+        fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
+        const Rgb d = probes.first[p] - probes.second[p];
+        noise[p] = d * d * 0.25f;  // variance of the mean of the two walks
+    }
+    // The response's knots come from the probes' densities; the lookup's mask depends on them.
+    DensityResponse response = initialResponse(rho, settings.densityKnots);
     {
         const auto accessor = grid.grid->getConstAccessor();
         const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
-        GridSampler density(densityGrid);
         for (size_t p = 0; p < n; ++p) {
-            const openvdb::Vec3d w = toVdb(probes.positions[p]);
-            const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, w * inverseVoxel);
-            rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(w)));
-            const float mask = shading.scatterMaskPower > 0
-                                   ? std::pow(std::clamp(rho[p], 0.0f, 1.0f), shading.scatterMaskPower)
-                                   : 1.0f;
-            base[p] = Rgb(m.x(), m.y(), m.z()) * mask;
-            fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
-            const Rgb d = probes.first[p] - probes.second[p];
-            noise[p] = d * d * 0.25f;  // variance of the mean of the two walks
+            const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, toVdb(probes.positions[p]) * inverseVoxel);
+            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, response);
         }
     }
 
@@ -366,8 +366,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     // The field in space and the response in density, fitted in turn: each absorbs what the
     // other leaves of the ratio between the probes and the lookup. The kernel sums at the probes
     // are taken once, split by the response's knots; each round then costs O(probes x knots).
-    DensityResponse response = initialResponse(rho, settings.densityKnots);
     const KnotWeights hats(response, rho);
+    context.checkMemory(double(n) * double(hats.count + 6) * sizeof(Rgb),
+                        "the calibration's kernel sums at " + std::to_string(n) + " probes");
     std::vector<float> noiseLuminance(n);
     for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
     const ProbeKernel kernelOfProbes(probes.positions, radius);

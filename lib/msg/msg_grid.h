@@ -72,11 +72,7 @@ public:
     // (scaled and clamped): the raw value under the density mask and the bake's fitted density
     // response, which restore the detail the coarse grid cannot hold.
     Rgb fluence(Rgb raw, float rho) const {
-        const Shading& s = msg_.scene().shading;
-        const float clamped = std::clamp(rho, 0.0f, 1.0f);
-        const float mask = s.scatterMaskPower == 1.0f ? clamped  // the default, without a pow per lookup
-                           : s.scatterMaskPower > 0   ? std::pow(clamped, s.scatterMaskPower)
-                                                      : 1.0f;
+        const float mask = densityMask(rho, msg_.scene().shading.scatterMaskPower, response_);
         return raw * (mask * response_(rho));
     }
 

@@ -81,8 +81,8 @@ def _output_path(obj) -> str:
 
 
 def _wire_material(material, node, settings, density_attribute: str, response=()) -> None:
-    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(ρ, 0, 1)^p × g(ρ) × scale / 4π,
-    ρ = Density × grid value, g the bake's density response (knots (ln ρ, factor), piecewise
+    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(max(ρ, ρ₀), 0, 1)^p × g(ρ) × scale / 4π,
+    ρ = Density × grid value, ρ₀ the response's first knot (0 without one), g the bake's density response (knots (ln ρ, factor), piecewise
     linear, built from clamped Map Range nodes): our renderer's LG_MSG_EMISSION per unit length,
     on camera rays only so Cycles does not scatter it again."""
     tree = material.node_tree
@@ -106,7 +106,13 @@ def _wire_material(material, node, settings, density_attribute: str, response=()
     links.new(dens.outputs["Fac"], rho.inputs[0])
     clamp = add("ShaderNodeMath", "clamp", operation="MINIMUM")
     clamp.inputs[1].default_value = 1.0
-    links.new(rho.outputs[0], clamp.inputs[0])
+    if response:  # the mask is taken at no less than the response's first knot (densityMask in C++)
+        floor = add("ShaderNodeMath", "mask floor", operation="MAXIMUM")
+        floor.inputs[1].default_value = math.exp(response[0][0])
+        links.new(rho.outputs[0], floor.inputs[0])
+        links.new(floor.outputs[0], clamp.inputs[0])
+    else:
+        links.new(rho.outputs[0], clamp.inputs[0])
     mask = add("ShaderNodeMath", "mask", operation="POWER")
     mask.inputs[1].default_value = settings.mask_power
     links.new(clamp.outputs[0], mask.inputs[0])
