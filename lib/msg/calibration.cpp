@@ -343,9 +343,10 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     {
         const auto accessor = grid.grid->getConstAccessor();
         const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
+        const float floor = maskFloor(response);
         for (size_t p = 0; p < n; ++p) {
             const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, toVdb(probes.positions[p]) * inverseVoxel);
-            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, response);
+            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, floor);
         }
     }
 

@@ -55,14 +55,15 @@ struct DensityResponse {
     }
 };
 
-// The lookup's density mask clamp(ρ, 0, 1)^power. With a fitted response, ρ is taken no lower
-// than its first knot: below the densities the probes saw, mask × response stays at its value
-// there instead of falling as ρ^power, because multiple scattering in a faint fringe is that of
-// the medium around it (the fringe of the study scenes came out ×0.04–0.26 of the reference's
-// with the mask falling to zero).
-inline float densityMask(float rho, float power, const DensityResponse& response) {
+// The lookup's density mask clamp(max(ρ, floor), 0, 1)^power, floor = maskFloor(response): below
+// the densities the probes saw, mask × response stays at its value there instead of falling as
+// ρ^power, because multiple scattering in a faint fringe is that of the medium around it (the
+// fringe of the study scenes came out ×0.07–0.26 of the reference's with the mask falling).
+inline float maskFloor(const DensityResponse& response) {
+    return response.empty() ? 0.0f : std::exp(response.logDensity.front());
+}
+inline float densityMask(float rho, float power, float floor) {
     if (!(power > 0)) return 1.0f;
-    const float floor = response.empty() ? 0.0f : std::exp(response.logDensity.front());
     const float clamped = std::clamp(std::max(rho, floor), 0.0f, 1.0f);
     return power == 1.0f ? clamped : std::pow(clamped, power);  // the default without a pow per lookup
 }

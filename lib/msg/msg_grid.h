@@ -58,7 +58,7 @@ public:
     explicit MsgSampler(const Msg& msg)
         : msg_(msg), grid_(*msg.grid().grid), dense_(msg.grid().dense()), inverseVoxel_(1.0 / msg.voxelSize()),
           density_(*msg.scene().volume->grids().density), densityMap_(*msg.scene().volume->grids().density),
-          response_(msg.calibration.response) {}
+          response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {}
 
     // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
     Rgb raw(const openvdb::Vec3d& world) const {
@@ -72,7 +72,7 @@ public:
     // (scaled and clamped): the raw value under the density mask and the bake's fitted density
     // response, which restore the detail the coarse grid cannot hold.
     Rgb fluence(Rgb raw, float rho) const {
-        const float mask = densityMask(rho, msg_.scene().shading.scatterMaskPower, response_);
+        const float mask = densityMask(rho, msg_.scene().shading.scatterMaskPower, maskFloor_);
         return raw * (mask * response_(rho));
     }
 
@@ -100,6 +100,7 @@ private:
     GridSampler density_;
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
+    float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup
 };
 
 }  // namespace lg

@@ -39,12 +39,30 @@ void response_interpolates_in_log_density_and_clamps(void**) {
     }
 }
 
+// The mask clamp(max(ρ, floor), 0, 1)^p holds at the response's first knot below it, so that
+// mask × response is constant in the faint fringe instead of falling as ρ^p; no response: ρ^p.
+void mask_holds_at_the_first_knot(void**) {
+    lg::DensityResponse r;
+    r.logDensity = {std::log(0.25f), std::log(4.0f)};
+    r.factor = {0.5f, 1.5f};
+    const float floor = lg::maskFloor(r);
+    assert_true(std::fabs(floor - 0.25f) < 1e-6f);
+    assert_true(lg::maskFloor(lg::DensityResponse()) == 0.0f);
+    for (float rho : {0.0f, 1e-6f, 0.01f, 0.2f})
+        assert_true(std::fabs(lg::densityMask(rho, 1.0f, floor) * r(rho) - 0.25f * 0.5f) < 1e-6f);
+    assert_true(std::fabs(lg::densityMask(0.5f, 2.0f, floor) - 0.25f) < 1e-6f);  // above the floor: ρ^p
+    assert_true(lg::densityMask(7.0f, 1.0f, floor) == 1.0f);                     // clamped at 1
+    assert_true(std::fabs(lg::densityMask(0.01f, 1.0f, 0.0f) - 0.01f) < 1e-7f);  // no response: no floor
+    assert_true(lg::densityMask(0.01f, 0.0f, floor) == 1.0f);                    // power 0: no mask
+}
+
 }  // namespace
 
 int main() {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(empty_response_is_one),
         cmocka_unit_test(response_interpolates_in_log_density_and_clamps),
+        cmocka_unit_test(mask_holds_at_the_first_knot),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
