@@ -13,6 +13,12 @@
 
 #include "bench_util.h"
 
+static void log_to_stderr(void* user, int32_t level, const char* message) {
+    (void)user;
+    (void)level;
+    fprintf(stderr, "%s\n", message);
+}
+
 int main(int argc, char** argv) {
     const char* vdb_path = argc > 1 ? argv[1] : "cloud.vdb";
     const int width = argc > 2 ? atoi(argv[2]) : 480, height = argc > 3 ? atoi(argv[3]) : 270;
@@ -32,6 +38,7 @@ int main(int argc, char** argv) {
     if (!beauty) return 1;
 
     CHECK(lg_context_create(&ctx));
+    if (getenv("LG_BENCH_LOG")) CHECK(lg_context_set_log_callback(ctx, log_to_stderr, NULL, LG_LOG_INFO));
     CHECK(lg_params_create(&p));
     CHECK(lg_params_set_int(p, "resolution", resolution));
     CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
@@ -69,7 +76,7 @@ int main(int argc, char** argv) {
         lg_scene* fresh = NULL; /* a frame builds its scene's light caches; a render finds them */
         lg_graph* graph = NULL;
         lg_msg* msg = NULL;
-        double t0, dt;
+        double t0, t1 = 0, t2 = 0, dt;
         if (!frame && r == 0) CHECK(lg_render_tile(ctx, scene, camera, NULL, p, 1, 1, 0, 0, 1, 1, &b, 1));
         t0 = now();
         if (frame) {
@@ -79,10 +86,15 @@ int main(int argc, char** argv) {
             CHECK(lg_scene_create(ctx, cloud, &sun, 1, q, &fresh));
             CHECK(lg_params_destroy(q));
             CHECK(lg_graph_create(ctx, fresh, NULL, &graph));
+            t1 = now();
             CHECK(lg_msg_bake(ctx, graph, NULL, NULL, &msg));
+            t2 = now();
         }
         CHECK(lg_render_tile(ctx, frame ? fresh : scene, camera, msg, p, width, height, 0, 0, width, height, &b, 1));
         dt = now() - t0;
+        if (frame) /* where a frame's time goes, on stderr so the scripts read only the total */
+            fprintf(stderr, "frame %.3f s: scene + create-graph %.3f, bake %.3f, render %.3f\n", dt, t1 - t0,
+                    t2 - t1, t0 + dt - t2);
         if (dt < best) best = dt;
         lg_msg_release(msg);
         lg_graph_release(graph);

@@ -192,11 +192,12 @@ const ParamSpec& ParamReader::spec(const std::string& name, ParamType type) cons
 
 void ParamReader::checkRange(const ParamSpec& spec, double v) const {
     const bool belowMin = spec.minExclusive ? !(v > spec.minValue) : !(v >= spec.minValue);
-    if (belowMin || !(v <= spec.maxValue)) {
+    const bool aboveMax = spec.maxExclusive ? !(v < spec.maxValue) : !(v <= spec.maxValue);
+    if (belowMin || aboveMax) {
         fail(Status::InvalidArgument,
              "parameter '" + std::string(spec.name) + "' (" + scope_ + ") is " + formatNumber(v) +
                  ", outside its valid range " + (spec.minExclusive ? "(" : "[") +
-                 formatNumber(spec.minValue) + ", " + formatNumber(spec.maxValue) + "]");
+                 formatNumber(spec.minValue) + ", " + formatNumber(spec.maxValue) + (spec.maxExclusive ? ")" : "]"));
     }
 }
 

@@ -23,6 +23,7 @@ struct ParamSpec {
     double minValue;        // inclusive bounds (per component for float3)
     double maxValue;
     bool minExclusive;      // true when the lower bound itself is not allowed (e.g. steps > 0)
+    bool maxExclusive;      // likewise for the upper bound (e.g. anisotropy < 1)
     double defaults[3];     // numbers: int/float use [0]
     const char* defaultString;
     const char* doc;

@@ -14,18 +14,22 @@ constexpr double kMaxInt = 2147483647.0;
 
 ParamSpec intParam(const char* scope, const char* name, int64_t def, double lo, double hi,
                    const char* doc) {
-    return {scope, name, ParamType::Int, lo, hi, false, {double(def), 0, 0}, "", doc};
+    return {scope, name, ParamType::Int, lo, hi, false, false, {double(def), 0, 0}, "", doc};
 }
 ParamSpec floatParam(const char* scope, const char* name, double def, double lo, double hi,
                      bool loExclusive, const char* doc) {
-    return {scope, name, ParamType::Float, lo, hi, loExclusive, {def, 0, 0}, "", doc};
+    return {scope, name, ParamType::Float, lo, hi, loExclusive, false, {def, 0, 0}, "", doc};
+}
+// A float in the open interval (lo, hi).
+ParamSpec openFloatParam(const char* scope, const char* name, double def, double lo, double hi, const char* doc) {
+    return {scope, name, ParamType::Float, lo, hi, true, true, {def, 0, 0}, "", doc};
 }
 ParamSpec float3Param(const char* scope, const char* name, Vec3 def, double lo, double hi,
                       const char* doc) {
-    return {scope, name, ParamType::Float3, lo, hi, false, {def.x, def.y, def.z}, "", doc};
+    return {scope, name, ParamType::Float3, lo, hi, false, false, {def.x, def.y, def.z}, "", doc};
 }
 ParamSpec stringParam(const char* scope, const char* name, const char* def, const char* doc) {
-    return {scope, name, ParamType::String, 0, 0, false, {0, 0, 0}, def, doc};
+    return {scope, name, ParamType::String, 0, 0, false, false, {0, 0, 0}, def, doc};
 }
 
 std::vector<ParamSpec> buildRegistry() {
@@ -80,6 +84,15 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("shading", "scatter_mask_power", 1.0, 0, 16, false,
                    "Exponent p of the density mask clamp(density, 0, 1)^p that restores fine detail "
                    "in the coarse multiple-scattering grid; 0 disables the mask."),
+        openFloatParam("shading", "anisotropy", 0.0, -1, 1,
+                       "Henyey-Greenstein asymmetry g of the phase function: 0 isotropic, > 0 scatters "
+                       "forward (along the light's direction of travel; clouds 0.8-0.9), < 0 backward."),
+        openFloatParam("shading", "anisotropy_back", 0.0, -1, 1,
+                       "Asymmetry g of a second Henyey-Greenstein lobe (usually backward, < 0), mixed in "
+                       "with weight anisotropy_back_weight."),
+        floatParam("shading", "anisotropy_back_weight", 0.0, 0, 1, false,
+                   "Weight of the second lobe: phase = (1 - w) HG(anisotropy) + w HG(anisotropy_back); "
+                   "0 is a single lobe."),
 
         // --- graph: lg_graph_create (SPEC-lightgraph.md §2-3)
         intParam("graph", "iterations", 10, 1, 1000000, "Number of independent random graphs (lambda)."),
@@ -154,6 +167,11 @@ std::vector<ParamSpec> buildRegistry() {
                  "98% quantile of the probes' densities); 0 fits none."),
         floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
+        stringParam("msg", "phase_similarity", "on",
+                    "on: with an anisotropic phase, light diffuses through the graph in the similarity "
+                    "relation's reduced medium, scattering * (1 - mean g) (forward scattering carries "
+                    "light further); off: the true coefficients. The probes always sample the phase "
+                    "function exactly."),
         floatParam("msg", "skip_below", 0.01, 0, 1, false,
                    "Skip the bake (an MSG of zeros, with a log line) when the probes find multiple "
                    "scattering below this fraction of single scattering; 0 never skips."),

@@ -37,6 +37,10 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
     s.escapeDirections = int(p.getInt("escape_directions"));
     s.calibration = CalibrationSettings::fromParams(p, s.escapeEnergy);
     s.skipBelow = p.getFloat("skip_below");
+    const std::string similarity = p.getString("phase_similarity");
+    if (similarity != "on" && similarity != "off")
+        fail(Status::InvalidArgument, "parameter 'phase_similarity' is '" + similarity + "'; expected on or off");
+    s.phaseSimilarity = similarity == "on";
     const std::string cache = p.getString("shadow_cache");
     if (cache != "on" && cache != "off")
         fail(Status::InvalidArgument, "parameter 'shadow_cache' is '" + cache + "'; expected on or off");
@@ -57,8 +61,11 @@ class VertexLighter {
 public:
     // `caches` (may be null) serve the lights when the vertices' shadow medium is the render's
     // (scatter_density_scale 1); otherwise shadow rays are marched.
-    VertexLighter(const Scene& lights, const GraphSettings& graph, const BakeSettings& bake, const LightCaches* caches)
-        : scene_(lights), shading_(lights.shading), graph_(graph), bake_(bake),
+    // `transport`: the medium light diffuses through after its first scattering (the shading, or
+    // its similarity-reduced form), which the later orders' escape chance and albedo use.
+    VertexLighter(const Scene& lights, const Shading& transport, const GraphSettings& graph, const BakeSettings& bake,
+                  const LightCaches* caches)
+        : scene_(lights), shading_(lights.shading), transport_(transport), graph_(graph), bake_(bake),
           caches_(graph.scatterDensityScale == 1 ? caches : nullptr), map_(*lights.volume->grids().density),
           shadows_(*lights.volume,
                    {shading_.densityScale * shading_.shadowDensityScale * graph.scatterDensityScale, shading_.densityMax},
@@ -105,12 +112,12 @@ public:
             const double phi = 2 * kPi * double(rng.uniform()), s = std::sqrt(std::max(0.0, 1 - z * z));
             const Vec3 direction(s * std::cos(phi), s * std::sin(phi), z);
             const auto r = shadows_.march(index, map_.direction(direction), kFarDistance, rng);
-            escaped += ShadowMarcher::transmittance(r, shading_.extinction);
+            escaped += ShadowMarcher::transmittance(r, transport_.extinction);
         }
         Rgb factor;
         for (int c = 0; c < 3; ++c) {
             const float meets = std::clamp(1.0f - escaped[c] / float(n), 0.0f, 1.0f);
-            factor[c] = meets / std::max(1.0f - shading_.albedo[c] * meets, 1e-3f);
+            factor[c] = meets / std::max(1.0f - transport_.albedo[c] * meets, 1e-3f);
         }
         return factor;
     }
@@ -131,6 +138,7 @@ private:
 
     const Scene& scene_;
     const Shading& shading_;
+    const Shading& transport_;
     const GraphSettings& graph_;
     const BakeSettings& bake_;
     const LightCaches* caches_;
@@ -222,7 +230,7 @@ std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
         << " energy_model=" << (b.escapeEnergy ? "escape" : "conserve") << " escape_directions=" << b.escapeDirections
         << " calibration=" << (b.calibration.enabled ? "probes" : "off") << " probes=" << b.calibration.probes
         << " probe_kernel=" << b.calibration.kernelProbes << " probe_step=" << b.calibration.step
-        << " skip_below=" << b.skipBelow;
+        << " skip_below=" << b.skipBelow << " phase_similarity=" << (b.phaseSimilarity ? "on" : "off");
     return out.str();
 }
 
@@ -357,6 +365,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     using clock = std::chrono::steady_clock;
     checkCompatible(*graph.scene, *lights);
     const auto caches = bakeCaches(context, *lights, settings);
+    const Shading transport = settings.phaseSimilarity ? lights->shading.reduced() : lights->shading;
     const BakeProbes probed = probeBake(context, *lights, settings);
     const int iterations = int(graph.iterations.size());
     std::vector<VertexLight> vertices(static_cast<size_t>(iterations));
@@ -372,7 +381,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     // Lighting and diffusion, per iteration in parallel; each keyed by (seed, global iteration, vertex).
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, iterations), [&](const tbb::blocked_range<int>& range) {
-            VertexLighter lighter(*lights, graph.settings, settings, caches.get());
+            VertexLighter lighter(*lights, transport, graph.settings, settings, caches.get());
             DijkstraScratch scratch;
             for (int i = range.begin(); i != range.end(); ++i) {
                 if (progress.cancelled()) return;
@@ -395,7 +404,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
                 }
                 progress.advance(it.points.size() % 64);
                 const auto t1 = clock::now();
-                if (!diffuse(it, lights->shading.extinction, v.received, v.diffused, scratch, progress)) return;
+                if (!diffuse(it, transport.extinction, v.received, v.diffused, scratch, progress)) return;
                 seconds[size_t(i) * 2] = std::chrono::duration<double>(t1 - t0).count();
                 seconds[size_t(i) * 2 + 1] = std::chrono::duration<double>(clock::now() - t1).count();
             }

@@ -34,6 +34,9 @@ struct BakeSettings {
     // there meets the medium again (1 − mean transmittance to outside over escapeDirections).
     bool escapeEnergy = true;
     int escapeDirections = 16;
+    // Diffusion and later orders in the similarity relation's reduced medium (Shading::reduced)
+    // when the phase is anisotropic; the probes sample the phase itself either way.
+    bool phaseSimilarity = true;
     CalibrationSettings calibration;  // path-traced probes that correct the grid (calibration.h)
     // The light caches vertex lighting reads (the render's defaults, so that one build serves
     // both); disabled: shadow rays are marched.

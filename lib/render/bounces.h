@@ -41,13 +41,14 @@ public:
           walk_(scene, settings.primaryStep, settings.cutoff, caches),
           density_(*scene.volume->grids().density) {}
 
-    // φ_ms at x: b traced collisions, then the MSG; times the shading's artistic MS multipliers.
-    Rgb fluence(const Vec3& x, RandomStream& rng) {
+    // φ_ms at x as the camera ray of direction `view` sees it (the phase weighs the walk's first
+    // direction): b traced collisions, then the MSG; times the shading's artistic MS multipliers.
+    Rgb fluence(const Vec3& x, const Vec3& view, RandomStream& rng) {
         const Shading& s = scene_.shading;
         const Rgb phi = walk_.fluence(x, bounces_, bounces_, rng, [&](const Vec3& y, float) {
             const float rho = s.primaryDensity(density_.sample(walk_.map().position(y)));
             return msg_.fluence(msg_.raw(toVdb(y)), rho);
-        });
+        }, &view);
         return phi * s.scatterTint * s.scatterScale;
     }
 

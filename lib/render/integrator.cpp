@@ -42,6 +42,7 @@ struct Integrator::State {
     double primaryStep;     // world units: the fixed step, and the adaptive steps' shortest
     double primaryStepMax;  // world units: the adaptive steps' longest (<= primaryStep: fixed steps)
     const BrickMajorant* majorant = nullptr;  // non-null: adaptive steps
+    bool anisotropic;    // a phase other than 1/(4π): every light sample weighs by its angle
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
     bool greyExtinction;  // the same σ_t in every channel: one exponential serves all three
 
@@ -66,12 +67,16 @@ struct Integrator::State {
         if (primaryStepMax > primaryStep && grids.majorant && !grids.majorant->empty() &&
             shading.extinction.maxComponent() > 0)
             majorant = grids.majorant.get();
+        anisotropic = !shading.phase.isotropic();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         greyExtinction = shading.extinction.r == shading.extinction.g && shading.extinction.r == shading.extinction.b;
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
                 LightEntry e{light.get(), light->samples(), false, {}, {}, caches ? caches->of(l) : nullptr};
+                // The environment cache holds ∫ L T dω without direction: an anisotropic phase
+                // needs the sky's samples themselves (importance-sampled and marched, unbiased).
+                if (anisotropic && e.cache && e.cache->kind == LightCache::Kind::Environment) e.cache = nullptr;
                 if (dynamic_cast<const DistantLight*>(light.get())) {
                     e.fixedDirection = true;
                     e.toLight = light->sample({0, 0, 0}, 0, 0).toLight;
@@ -88,12 +93,18 @@ struct Integrator::State {
         return ShadowMarcher::transmittance(shadows.march(index, indexPerWorld, distance, rng), shading.extinction);
     }
 
-    // Irradiance-like estimate Σ_l (1/S_l) Σ_s value · T at a point (before the phase function).
-    Rgb incidentLight(Vec3 world, const openvdb::Vec3d& index, RandomStream& rng) {
+    // Irradiance-like estimate Σ_l (1/S_l) Σ_s value · T at a point, each sample weighed by
+    // 4π p(θ) for the camera ray's direction `view` (1: isotropic, left out).
+    Rgb incidentLight(Vec3 world, const openvdb::Vec3d& index, const Vec3& view, RandomStream& rng) {
         Rgb sum;
         for (const LightEntry& e : lights) {
             if (e.cache) {
-                sum += cachedLight(e, world, index);
+                Rgb cached = cachedLight(e, world, index);
+                if (anisotropic) {
+                    const Vec3 toLight = e.fixedDirection ? e.toLight : e.light->sample(world, 0, 0).toLight;
+                    cached = cached * phaseWeight(toLight, view);
+                }
+                sum += cached;
                 continue;
             }
             Rgb lightSum;
@@ -109,11 +120,19 @@ struct Integrator::State {
                     if (ls.value.isBlack()) continue;
                     dir = map.direction(ls.toLight);
                 }
-                lightSum += ls.value * shadowTransmittance(index, dir, ls.distance, rng);
+                Rgb value = ls.value * shadowTransmittance(index, dir, ls.distance, rng);
+                if (anisotropic) value = value * phaseWeight(ls.toLight, view);
+                lightSum += value;
             }
             sum += lightSum * (1.0f / float(e.samples));
         }
         return sum;
+    }
+
+    // 4π p(θ) of light arriving from `toLight` and scattered along `view` towards the eye: it
+    // travels along −toLight and leaves along −view, so cos θ = toLight · view.
+    float phaseWeight(const Vec3& toLight, const Vec3& view) const {
+        return shading.phase.relativeToIsotropic(dot(toLight, view));
     }
 
     // One light's term from its cache (LightCache::incidentAt).
@@ -134,7 +153,7 @@ struct Integrator::State {
         // The bounces' own stream: every other term keeps its numbers whatever ms_bounces is.
         RandomStream bounceRng = rng.split(0x626f756e6365ULL);
         march(eye, dir, rng, out, reservoir, bounceRng);
-        if (reservoir.total > 0) out.multiple += reservoir.estimate(bounces->fluence(reservoir.point, bounceRng));
+        if (reservoir.total > 0) out.multiple += reservoir.estimate(bounces->fluence(reservoir.point, dir, bounceRng));
         return out;
     }
 
@@ -149,7 +168,7 @@ struct Integrator::State {
         RandomStream lightRng = rng.split(0x6c69676874ULL);
         const double jitter = rng.uniform();
         const Rgb& sigmaT = shading.extinction;
-        const Rgb singleWeight = shading.albedo * float(kInv4Pi);  // albedo x isotropic phase
+        const Rgb singleWeight = shading.albedo * float(kInv4Pi);  // albedo x isotropic phase (see phaseWeight)
         Rgb T(1.0f);
         // One step of length h sampled at t: its sources weigh by the exact integral over the
         // step for constant density (the opacity). False once the ray is done.
@@ -177,7 +196,7 @@ struct Integrator::State {
             }
             const Vec3 world = eye + dir * t;
             if (needs.lights && !lights.empty())
-                out.single += T * weight * singleWeight * incidentLight(world, index, lightRng);
+                out.single += T * weight * singleWeight * incidentLight(world, index, dir, lightRng);
             if (needs.emission) {
                 // Emission j per unit length weighs by ∫T ds = weight / σ_t ρ; radiance-like by weight.
                 const Rgb j = shading.emission(emissionAt(world, index));

@@ -7,7 +7,9 @@
 // From x: a uniform direction, a free flight to a collision y (pdf σ_t T), next-event estimation
 // of the direct fluence φ_d(y) there, and so on. With isotropic scattering, collision k adds
 // β_k (α φ_d(y_k) + 4π j(y_k)/σ_t(y_k)) and β_{k+1} = α β_k: exactly the fluence that the
-// renderer's multiple-scattering term weighs by α/(4π) at x.
+// renderer's multiple-scattering term weighs by α/(4π) at x. With an anisotropic phase each
+// light sample of φ_d weighs by 4π p(θ) for the walk's direction and the next direction is drawn
+// from p (so β is unchanged); the walk's directions are opposite to the light's travel.
 #pragma once
 
 #include <algorithm>
@@ -65,15 +67,24 @@ public:
     const DensityMapping& medium() const { return medium_; }
     ShadowMarcher& shadows() { return shadows_; }
 
-    // Σ_lights mean(value · T): the fluence of unscattered light at p.
-    Rgb directFluence(const Vec3& p, RandomStream& rng) {
+    // Σ_lights mean(value · T): the fluence of unscattered light at p; with `walk` (the direction
+    // the walk arrived along, null for isotropic) each sample weighs by 4π p(toLight · walk): the
+    // light travels along −toLight and leaves p along −walk.
+    Rgb directFluence(const Vec3& p, RandomStream& rng, const Vec3* walk = nullptr) {
         const openvdb::Vec3d index = map_.position(p);
         const double at[3] = {index.x(), index.y(), index.z()};
+        const auto weight = [&](const Vec3& toLight) {
+            return walk ? shading_.phase.relativeToIsotropic(dot(toLight, *walk)) : 1.0f;
+        };
         Rgb sum;
         for (size_t l = 0; l < scene_.lights.size(); ++l) {
             const auto& light = scene_.lights[l];
-            if (const LightCache* cache = caches_ ? caches_->of(l) : nullptr) {
-                sum += cache->incidentAt(*light, p, at, shading_.extinction);
+            const LightCache* cache = caches_ ? caches_->of(l) : nullptr;
+            // The environment cache has no direction to weigh: sample the sky instead.
+            if (cache && walk && cache->kind == LightCache::Kind::Environment) cache = nullptr;
+            if (cache) {
+                const Rgb cached = cache->incidentAt(*light, p, at, shading_.extinction);
+                sum += walk ? cached * weight(light->sample(p, 0, 0).toLight) : cached;
                 continue;
             }
             const int samples = samplesPerLight_ > 0 ? samplesPerLight_ : light->samples();
@@ -83,7 +94,8 @@ public:
                 const LightSample ls = light->sample(p, u1, u2);
                 if (ls.value.isBlack()) continue;
                 const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
-                lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+                const Rgb value = ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+                lightSum += walk ? value * weight(ls.toLight) : value;
             }
             sum += lightSum * (1.0f / float(samples));
         }
@@ -93,16 +105,24 @@ public:
     // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
     // roulette (or after maxBounces collisions); with bounces = b > 0 it ends at the b-th
     // collision y_b and adds β_b α remainder(y_b, ρ), `remainder` standing for the multiply
-    // scattered fluence there (the MSG).
+    // scattered fluence there (the MSG, taken as isotropic). `view` (may be null): the direction
+    // of a camera ray that scatters the result at x; with an anisotropic phase the first direction
+    // is then drawn from the phase around it (the estimate stays a fluence for α/(4π) to weigh),
+    // else uniformly, as the probes' fluence needs.
     template <typename Remainder>
-    Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder) {
+    Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder,
+                const Vec3* view = nullptr) {
         Rgb beta(1.0f), sum;
         Vec3 p = x;
+        const bool anisotropic = !shading_.phase.isotropic();
+        Vec3 dir = anisotropic && view ? scatter(*view, rng) : uniformSphereDirection(rng);
         const int limit = bounces > 0 ? bounces : maxBounces;
         for (int k = 1; k <= limit; ++k) {
             float rho;
-            if (!collide(p, uniformSphereDirection(rng), rng, beta, p, rho)) break;
-            sum += beta * (shading_.albedo * directFluence(p, rng) + emitted(p, rho));
+            if (k > 1 && anisotropic) dir = scatter(dir, rng);
+            else if (k > 1) dir = uniformSphereDirection(rng);
+            if (!collide(p, dir, rng, beta, p, rho)) break;
+            sum += beta * (shading_.albedo * directFluence(p, rng, anisotropic ? &dir : nullptr) + emitted(p, rho));
             if (k == bounces) {
                 sum += beta * shading_.albedo * remainder(p, rho);
                 break;
@@ -116,6 +136,13 @@ public:
     }
 
 private:
+    // The walk's next direction after arriving along `from`: light reaching the walk's last point
+    // travels along −result into −from, with density p(from · result).
+    Vec3 scatter(const Vec3& from, RandomStream& rng) const {
+        const double pick = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        return shading_.phase.sample(from, pick, u1, u2);
+    }
+
     // A free flight from p along unit `dir`: false when it leaves the medium; else the collision
     // point and the density there, with the chromatic weight σ_c T_c / (σ̄ T̄) folded into beta
     // (the flight is sampled with the mean extinction σ̄).

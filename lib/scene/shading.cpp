@@ -102,12 +102,24 @@ Shading Shading::fromParams(const ParamReader& params) {
     if (model != "per_length" && model != "opacity")
         fail(Status::InvalidArgument, "parameter 'emission_model' is '" + model + "'; expected per_length or opacity");
     s.emissionIsRadiance = model == "opacity";
+    s.phase.forward = params.getFloat("anisotropy");
+    s.phase.back = params.getFloat("anisotropy_back");
+    s.phase.backWeight = params.getFloat("anisotropy_back_weight");
     if (!(s.temperatureMax > s.temperatureMin))
         fail(Status::InvalidArgument,
              "parameter 'emission_temperature_max' (" + std::to_string(s.temperatureMax) +
                  ") must exceed 'emission_temperature_min' (" + std::to_string(s.temperatureMin) + ")");
     s.finalize();
     return s;
+}
+
+Shading Shading::reduced() const {
+    if (phase.isotropic()) return *this;
+    Shading out = *this;
+    out.scattering = scattering * float(1 - phase.meanCosine());
+    out.phase = Phase();
+    out.finalize();
+    return out;
 }
 
 void Shading::finalize() {

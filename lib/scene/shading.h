@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "scene/phase.h"
 
 namespace lg {
 
@@ -42,6 +43,7 @@ struct Shading {
     float scatterScale = 1.0f, scatterMaskPower = 1.0f;  // multiple-scattering lookup
     Rgb scatterTint{1.0f};
     bool emissionIsRadiance = false;  // emission_model "opacity": radiance weighted by opacity
+    Phase phase;                      // isotropic unless anisotropy / the second lobe say otherwise
 
     // Derived (see finalize()).
     Rgb extinction;  // absorption + scattering
@@ -51,6 +53,10 @@ struct Shading {
     // Reads and validates every "shading" parameter.
     static Shading fromParams(const ParamReader& params);
     void finalize();
+    // The similarity relation's medium for transport after the first scattering: scattering
+    // σ_s (1 − ḡ) with an isotropic phase (forward-peaked scattering acts as less scattering).
+    // The same shading when the phase is isotropic.
+    Shading reduced() const;
 
     float primaryDensity(float raw) const { return std::clamp(raw * densityScale, 0.0f, densityMax); }
     float shadowDensity(float raw) const {

@@ -22,3 +22,11 @@ target_link_libraries(test_density_response PRIVATE PkgConfig::CMOCKA)
 target_compile_options(test_density_response PRIVATE ${LG_WARNINGS})
 add_test(NAME test_density_response COMMAND test_density_response)
 set_tests_properties(test_density_response PROPERTIES LABELS "c" TIMEOUT 60)
+
+# The phase function: normalisation, mean cosine, sampling against evaluation (header only).
+add_executable(test_phase test_phase.cpp)
+target_include_directories(test_phase PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_phase PRIVATE PkgConfig::CMOCKA)
+target_compile_options(test_phase PRIVATE ${LG_WARNINGS})
+add_test(NAME test_phase COMMAND test_phase)
+set_tests_properties(test_phase PROPERTIES LABELS "c" TIMEOUT 60)

@@ -7,7 +7,8 @@ The mapping (docs/reference.md has the derivation and what was measured to pin i
 - medium: `heterogeneous`, σ_t = `scale` × a `gridvolume` of clamp(ρ · density_scale, 0,
   density_max) over the density grid's own index lattice (one voxel of zero padding, so the
   trilinear falloff at the border matches ours), `scale` = absorption + scattering, `albedo` =
-  volume_color · scattering / (absorption + scattering), isotropic phase, inside a null-BSDF cube
+  volume_color · scattering / (absorption + scattering), phase `isotropic`, `hg` or a `blendphase`
+  of two `hg` (anisotropy, anisotropy_back, anisotropy_back_weight), inside a null-BSDF cube
   spanning the padded cells' edges. `mi.VolumeGrid` takes (Z, Y, X, C) arrays and puts texel i
   at local (i + 0.5)/n: the grid's to_world is index_to_world · translate(min − 1/2) · scale(n).
 - lights: distant → `directional` (irradiance), point → `point` (intensity), environment
@@ -144,7 +145,7 @@ def scene_dict(scene: Scene, camera: Camera, width: int, height: int, *, spp: in
         "sigma_t": {"type": "gridvolume", "grid": sigma_t, "to_world": to_world, "filter_type": "trilinear"},
         "albedo": {"type": "constvolume", "value": {"type": "rgb", "value": albedo.tolist()}},
         "scale": scale,
-        "phase": {"type": "isotropic"},
+        "phase": _phase(shading),
     }
     cube_to_world = mi.ScalarTransform4f((grid["to_world"] @ np.array(
         [[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1]])).tolist())
@@ -157,6 +158,22 @@ def scene_dict(scene: Scene, camera: Camera, width: int, height: int, *, spp: in
     for index, light in enumerate(scene.lights):
         result[f"light_{index}"] = _light(mi, light)
     return result
+
+
+def _phase(shading: Dict[str, Any]) -> Dict[str, Any]:
+    """Our phase as Mitsuba's: `isotropic`, `hg` (the same convention, g > 0 forward), or a
+    `blendphase` of two `hg` lobes whose weight is the second lobe's, as anisotropy_back_weight."""
+    forward = float(_value("shading", shading, "anisotropy"))
+    back = float(_value("shading", shading, "anisotropy_back"))
+    weight = float(_value("shading", shading, "anisotropy_back_weight"))
+    lobes = [(1 - weight, forward), (weight, back)]
+    lobes = [(w, g) for w, g in lobes if w > 0]
+    if all(g == 0 for _, g in lobes):
+        return {"type": "isotropic"}
+    if len(lobes) == 1:
+        return {"type": "hg", "g": lobes[0][1]}
+    return {"type": "blendphase", "weight": weight, "phase_0": {"type": "hg", "g": forward},
+            "phase_1": {"type": "hg", "g": back}}
 
 
 def render(scene: Scene, camera: Camera, width: int, height: int, *, spp: int = 64, max_depth: int = -1,

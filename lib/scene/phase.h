@@ -1,0 +1,61 @@
+// The phase function of a medium: isotropic, Henyey–Greenstein, or a mix of two HG lobes.
+// Directions are directions of travel: light travelling along `from` scatters into `to` with
+// density p(cos θ), cos θ = from · to, so g > 0 scatters forward (along the light's direction of
+// travel). Header-only value type, free of dependencies like core/math.h.
+#pragma once
+
+#include <cmath>
+
+#include "core/math.h"
+
+namespace lg {
+
+// One Henyey–Greenstein lobe: p(cos θ) = (1 − g²) / (4π (1 + g² − 2g cos θ)^{3/2}).
+inline double henyeyGreenstein(double g, double cosTheta) {
+    const double denominator = 1 + g * g - 2 * g * cosTheta;
+    return kInv4Pi * (1 - g * g) / (denominator * std::sqrt(denominator));
+}
+
+// cos θ drawn from one HG lobe by inversion of its CDF (uniform in [−1, 1] for g ≈ 0).
+inline double sampleHenyeyGreensteinCosine(double g, double u) {
+    if (std::fabs(g) < 1e-3) return 1 - 2 * u;
+    const double s = (1 - g * g) / (1 - g + 2 * g * u);
+    return std::clamp((1 + g * g - s * s) / (2 * g), -1.0, 1.0);
+}
+
+struct Phase {
+    double forward = 0;     // g₁ of the first lobe (parameter anisotropy)
+    double back = 0;        // g₂ of the second lobe (anisotropy_back)
+    double backWeight = 0;  // weight of the second lobe (anisotropy_back_weight)
+
+    // True for today's 1/(4π): every caller keeps its isotropic arithmetic bit for bit.
+    bool isotropic() const { return (forward == 0 || backWeight == 1) && (back == 0 || backWeight == 0); }
+
+    // The mean cosine ḡ of the mix: what the similarity relation σ_s* = σ_s (1 − ḡ) uses.
+    double meanCosine() const { return (1 - backWeight) * forward + backWeight * back; }
+
+    // Density per steradian of scattering by angle θ.
+    double evaluate(double cosTheta) const {
+        if (backWeight == 0) return henyeyGreenstein(forward, cosTheta);
+        return (1 - backWeight) * henyeyGreenstein(forward, cosTheta) + backWeight * henyeyGreenstein(back, cosTheta);
+    }
+    // p / p_isotropic = 4π p: the factor that turns an isotropic estimate into this phase's.
+    float relativeToIsotropic(double cosTheta) const { return float(4 * kPi * evaluate(cosTheta)); }
+
+    // A direction of travel after scattering light that travelled along unit `from`, with density
+    // evaluate(from · result): `pick` chooses the lobe, u1 and u2 the cosine and the azimuth.
+    Vec3 sample(const Vec3& from, double pick, double u1, double u2) const {
+        const double g = pick < backWeight ? back : forward;
+        const double cosTheta = sampleHenyeyGreensteinCosine(g, u1);
+        const double sinTheta = std::sqrt(std::max(0.0, 1 - cosTheta * cosTheta));
+        const double phi = 2 * kPi * u2;
+        // An orthonormal frame around `from` (Duff et al.'s branchless construction).
+        const double sign = std::copysign(1.0, from.z);
+        const double a = -1 / (sign + from.z), b = from.x * from.y * a;
+        const Vec3 t1{1 + sign * from.x * from.x * a, sign * b, -sign * from.x};
+        const Vec3 t2{b, sign + from.y * from.y * a, -from.y};
+        return t1 * (sinTheta * std::cos(phi)) + t2 * (sinTheta * std::sin(phi)) + from * cosTheta;
+    }
+};
+
+}  // namespace lg
