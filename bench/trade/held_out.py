@@ -10,6 +10,8 @@ bake says of itself (lg_msg_quality). Scenes:
             scale 32, albedo 0.99: the fourth study scene)
   held-out  cloud7 (another procedural cloud, one sun, σ_s 12, σ_a 1), plume_sun (plume, another
             sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999)
+  phase     (on request) cloud_g85: the study's cloud at anisotropy 0.85; cloud_back: its sun moved
+            behind it; cloud_back_g85: that at anisotropy 0.85
 
     .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...]
 """
@@ -49,6 +51,21 @@ def fire_sun(ctx):
     return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
 
 
+def cloud_back(ctx, anisotropy: float = 0.0):
+    """The study's cloud (volume, density, sky, camera) with its sun moved behind it, travelling
+    towards the camera 30° off the view axis: where a forward-scattering phase shows the lining."""
+    scene, camera = scenes.cloud(ctx)
+    sun, sky = scene.lights
+    behind = lg.DistantLight(direction=(0.35, -0.38, 0.86), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx)
+    return lg.Scene(scene.volume, [behind, sky], context=ctx, **{**scene.shading, "anisotropy": anisotropy}), camera
+
+
+def cloud_anisotropic(ctx):
+    """The study's cloud as it is (sun from the camera's side), with g = 0.85."""
+    scene, camera = scenes.cloud(ctx)
+    return lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, "anisotropy": 0.85}), camera
+
+
 @dataclass
 class Case:
     name: str
@@ -72,7 +89,14 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("plume_sun", size(216, 288), plume_sun, 512, True),
         Case("fire_sun", size(216, 288), fire_sun, 512, True),
         Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 256, True),
+        # Anisotropic scattering (not in the default run: --scenes cloud_g85 cloud_back cloud_back_g85).
+        Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
+        Case("cloud_back", size(320, 180), cloud_back, 1024, True),
+        Case("cloud_back_g85", size(320, 180), lambda ctx: cloud_back(ctx, 0.85), 1024, True),
     ]}
+
+
+DEFAULT_SCENES = ["cloud", "plume", "fire", "thick", "cloud7", "plume_sun", "fire_sun", "thick999"]
 
 
 def parse_sets(items: List[str]) -> Dict[str, object]:
@@ -130,7 +154,7 @@ def evaluate(ctx, case: Case, cache: Path, iterations: int, samples: int, settin
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--scenes", nargs="+", default=list(cases(1.0)))
+    parser.add_argument("--scenes", nargs="+", default=DEFAULT_SCENES, choices=list(cases(1.0)))
     parser.add_argument("--scale", type=float, default=0.5, help="image size relative to the study's")
     parser.add_argument("--iterations", type=int, default=25)
     parser.add_argument("--samples", type=int, default=4)

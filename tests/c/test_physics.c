@@ -144,6 +144,92 @@ static void single_scattering_of_slab_under_distant_light(void** state) {
     lg_volume_release(slab);
 }
 
+/* Henyey-Greenstein p(cos theta) for the angle between the light's travel and the scattered light's. */
+static double henyey_greenstein(double g, double cos_theta) {
+    const double d = 1 + g * g - 2 * g * cos_theta;
+    return (1 - g * g) / (4 * PI * d * sqrt(d));
+}
+
+/* The same slab seen from above under a sun overhead and at 60 degrees, with anisotropic phases:
+ * single scattering is the isotropic closed form times 4 pi p(cos theta) — light travelling
+ * down (-z) scatters back up towards the camera (+z), cos theta = -mu. A second lobe mixes
+ * linearly. */
+static void anisotropic_single_scattering_of_slab(void** state) {
+    static const struct {
+        double forward, back, weight;
+    } phases[] = {{0.85, 0, 0}, {-0.5, 0, 0}, {0.3, 0, 0}, {0.8, -0.4, 0.3}};
+    static const double mus[2] = {1.0, 0.5};
+    (void)state;
+    lg_volume* slab = make_slab(4, 0.5);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(16);
+    size_t k;
+    int mode, m;
+    for (m = 0; m < 2; ++m) {
+        const double mu = mus[m];
+        lg_light* sun = make_distant(sqrt(1 - mu * mu), 0, -mu, 2.0);
+        for (k = 0; k < sizeof phases / sizeof phases[0]; ++k) {
+            lg_params* p = test_params();
+            lg_scene* scene = NULL;
+            const double phase = (1 - phases[k].weight) * henyey_greenstein(phases[k].forward, -mu) +
+                                 phases[k].weight * henyey_greenstein(phases[k].back, -mu);
+            char what[96];
+            LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
+            LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
+            LG_CHECK(lg_params_set_float(p, "anisotropy", phases[k].forward));
+            LG_CHECK(lg_params_set_float(p, "anisotropy_back", phases[k].back));
+            LG_CHECK(lg_params_set_float(p, "anisotropy_back_weight", phases[k].weight));
+            LG_CHECK(lg_scene_create(ctx, slab, &sun, 1, p, &scene));
+            lg_params_destroy(p);
+            for (mode = 0; mode < 2; ++mode) {
+                double single;
+                set_mode(params, mode);
+                render_centre(scene, camera, params, &single, NULL);
+                snprintf(what, sizeof what, "%s, mu %.1f, g %.2f / %.2f (weight %.1f)", shadow_modes[mode], mu,
+                         phases[k].forward, phases[k].back, phases[k].weight);
+                assert_close(single, slab_single_scattering(0.5, 2.0, 1.0, mu) * 4 * PI * phase,
+                             mode == 1 ? 0.005 : 0.01, what);
+            }
+            lg_scene_release(scene);
+        }
+        lg_light_release(sun);
+    }
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+/* |g| < 1 and a weight in [0, 1]: the boundary and beyond are refused, naming the parameter. */
+static void anisotropy_is_validated(void** state) {
+    static const double bad[] = {1.0, -1.0, 1.5, -7.0};
+    lg_volume* slab = make_slab(1, 1);
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+        const char* names[2] = {"anisotropy", "anisotropy_back"};
+        int n;
+        for (n = 0; n < 2; ++n) {
+            lg_params* p = test_params();
+            lg_scene* scene = NULL;
+            LG_CHECK(lg_params_set_float(p, names[n], bad[k]));
+            assert_int_equal(lg_scene_create(ctx, slab, NULL, 0, p, &scene), LG_ERROR_INVALID_ARGUMENT);
+            assert_non_null(strstr(lg_last_error(), names[n]));
+            assert_null(scene);
+            lg_params_destroy(p);
+        }
+    }
+    {
+        lg_params* p = test_params();
+        lg_scene* scene = NULL;
+        assert_int_equal(lg_params_set_float(p, "anisotropy", NAN), LG_ERROR_INVALID_ARGUMENT);  /* refused on entry */
+        LG_CHECK(lg_params_set_float(p, "anisotropy_back_weight", 1.5));
+        assert_int_equal(lg_scene_create(ctx, slab, NULL, 0, p, &scene), LG_ERROR_INVALID_ARGUMENT);
+        assert_non_null(strstr(lg_last_error(), "anisotropy_back_weight"));
+        lg_params_destroy(p);
+    }
+    lg_volume_release(slab);
+}
+
 /* A thin slab (1/16 unit, tau = 0.2) lit by a point light on the axis: single scattering
  * follows the irradiance I / d^2 (the slab's thickness changes d by under 1%). */
 static void point_light_falls_off_with_inverse_square(void** state) {
@@ -309,6 +395,8 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(transmittance_of_homogeneous_slab),
         cmocka_unit_test(single_scattering_of_slab_under_distant_light),
+        cmocka_unit_test(anisotropic_single_scattering_of_slab),
+        cmocka_unit_test(anisotropy_is_validated),
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
         cmocka_unit_test(environment_light_without_shadows),
         cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),

@@ -54,6 +54,20 @@ def test_render_writes_every_aov(tmp_path):
     assert "128 x   24" in sheet.stdout or "128 x 24" in sheet.stdout  # four 32 x 24 panels
 
 
+def test_anisotropy_brightens_a_backlit_cloud(tmp_path):
+    """shading.anisotropy reaches the renderer: a cloud lit from behind, seen against the light,
+    is brighter scattering forward than isotropically (and darker scattering backward)."""
+    scene = write_scene(tmp_path, SMALL_CLOUD)
+    means = {}
+    for g in (-0.5, 0.0, 0.85):
+        out = tmp_path / f"g{g}.exr"
+        result = run("render", scene, "-o", out, "-q", "--set", "lights=[{\"type\": \"distant\", \"direction\": [0, 0, 1]}]",
+                     "--set", f"shading.anisotropy={g}", "--set", "multiple_scattering.enabled=false")
+        assert result.returncode == 0, result.stderr
+        means[g] = exr_channels(out)["single"].mean()
+    assert means[0.85] > 2 * means[0.0] > 0 and means[-0.5] < 0.8 * means[0.0]
+
+
 def test_set_overrides_values(tmp_path):
     scene = write_scene(tmp_path, SMALL_CLOUD)
     result = run("render", scene, "-o", tmp_path / "a.exr", "-q", "--set", "render.width=20",
@@ -74,6 +88,7 @@ def test_set_overrides_values(tmp_path):
     ("lights.0.type=\"laser\"", "unknown light type 'laser'"),
     ("lights.0.position=[0,1,0]", "does not apply to a distant light"),
     ("camera.fov=200", "'fov'"),
+    ("shading.anisotropy=1", "'anisotropy' (shading) is 1, outside its valid range (-1, 1)"),
     ("multiple_scattering.graph.iterations=1000000000", "'iterations'"),
     ("lightz=[]", "lightz: unknown section"),
     # Found by fuzz_scene: an index far past the end made the CLI allocate that many elements.

@@ -2,7 +2,8 @@
 the volume object's local space (where the .vdb's world coordinates live, and where Cycles reads
 the baked grid). Measured facts this relies on (bpy 5.0.1, Cycles CPU):
   - Principled Volume: d = Density x grid value, sigma_s = Color * d,
-    sigma_a = max(1 - Color, 0) * max(1 - sqrt(Absorption Color), 0) * d;
+    sigma_a = max(1 - Color, 0) * max(1 - sqrt(Absorption Color), 0) * d; Anisotropy is the
+    Henyey-Greenstein g of our `anisotropy`;
   - a sun's Strength is irradiance; a point light of Power P has radiant intensity P / (4 pi);
   - the world's Background colour x strength is a constant radiance.
 """
@@ -28,7 +29,7 @@ def principled_volume(material) -> Optional[Any]:
 
 def shading_of(node) -> Dict[str, Any]:
     """Our shading parameters for a Principled Volume node (grid value x Density = our density)."""
-    linked = [name for name in ("Color", "Density", "Absorption Color") if node.inputs[name].is_linked]
+    linked = [name for name in ("Color", "Density", "Absorption Color", "Anisotropy") if node.inputs[name].is_linked]
     if linked:
         raise ValueError(f"the Principled Volume's {', '.join(linked)} input is driven by nodes: LightGraph "
                          "needs constant values there (the grid gives the spatial variation)")
@@ -36,8 +37,12 @@ def shading_of(node) -> Dict[str, Any]:
     absorption_color = tuple(float(c) for c in node.inputs["Absorption Color"].default_value[:3])
     absorption = tuple(max(1.0 - c, 0.0) * max(1.0 - math.sqrt(max(a, 0.0)), 0.0)
                        for c, a in zip(color, absorption_color))
+    # Cycles' Henyey-Greenstein has our convention (g > 0 forward) and clamps |g| to 1 - 1e-3; ours
+    # needs |g| < 1, so the slider's ends map to the same clamp.
+    anisotropy = max(-0.999, min(0.999, float(node.inputs["Anisotropy"].default_value)))
     return {"density_scale": float(node.inputs["Density"].default_value), "scattering": color,
-            "absorption": absorption, "volume_color": (1.0, 1.0, 1.0), "emission_scale": 0.0}
+            "absorption": absorption, "volume_color": (1.0, 1.0, 1.0), "emission_scale": 0.0,
+            "anisotropy": anisotropy}
 
 
 def _to_local(obj, matrix):

@@ -168,3 +168,18 @@ def test_moving_the_sun_rebakes_over_the_kept_graph(registered, tmp_path):
     with pytest.raises(ValueError, match="Principled Volume"):
         tree.nodes.clear()
         addon.bake(bpy.context, obj)
+
+
+def test_principled_anisotropy_is_our_phase(registered, tmp_path):
+    _, obj = build_scene(tmp_path)
+    node = convert.principled_volume(obj.active_material)
+    assert convert.shading_of(node)["anisotropy"] == 0.0
+    node.inputs["Anisotropy"].default_value = 0.7
+    assert convert.shading_of(node)["anisotropy"] == pytest.approx(0.7)
+    node.inputs["Anisotropy"].default_value = -1.0  # the slider's end: Cycles' own clamp, |g| < 1 for us
+    assert convert.shading_of(node)["anisotropy"] == pytest.approx(-0.999)
+    lg.Scene(lg.Volume.procedural("cloud", resolution=8), [], **convert.shading_of(node))  # accepted
+    tree = obj.active_material.node_tree
+    tree.links.new(tree.nodes.new("ShaderNodeValue").outputs[0], node.inputs["Anisotropy"])
+    with pytest.raises(ValueError, match="Anisotropy input is driven by nodes"):
+        convert.shading_of(node)

@@ -34,6 +34,14 @@ fn parameter_errors_name_what_was_wrong() {
     let err = Volume::procedural(&ctx, "cloud", Some(&out_of_range)).unwrap_err();
     assert_eq!(err.status(), Status::InvalidArgument);
     assert!(err.message().contains("resolution"), "{}", err.message());
+    // The phase's asymmetry is an open interval: |g| = 1 is refused, naming the parameter.
+    let volume = Volume::procedural(&ctx, "cloud", Some(&Params::new().unwrap().set("resolution", 8).unwrap())).unwrap();
+    let forward = Params::new().unwrap().set("anisotropy", 0.85).unwrap();
+    Scene::new(&ctx, &volume, &[], Some(&forward)).unwrap();
+    let boundary = Params::new().unwrap().set("anisotropy", 1.0).unwrap();
+    let err = Scene::new(&ctx, &volume, &[], Some(&boundary)).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    assert!(err.message().contains("anisotropy"), "{}", err.message());
     // A parameter of another scope is refused by the consumer.
     let wrong_scope = Params::new().unwrap().set("iterations", 3).unwrap();
     let err = Camera::new(&ctx, Some(&wrong_scope)).unwrap_err();
