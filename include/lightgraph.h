@@ -449,7 +449,9 @@ LG_API lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene
  *                   like an emitter of radiance S: use it where a host weights sources so.
  *  LG_MSG_EMISSION  the same as an emission coefficient per world length, σ_t(x) · S(x), for
  *                   hosts whose volume emission is per unit length (e.g. Cycles).
- * The density-masked forms give a host the look of lg_render_tile. */
+ * The density-masked forms give a host the look of lg_render_tile. With an anisotropic phase
+ * lg_render_tile also weighs S by a directional factor per camera ray (the bake's flux grid,
+ * docs/multiple-scattering.md); these lookups have no direction and return the isotropic S. */
 typedef int32_t lg_msg_quantity;
 #define LG_MSG_RAW      0
 #define LG_MSG_RADIANCE 1

@@ -11,7 +11,8 @@ bake says of itself (lg_msg_quality). Scenes:
   held-out  cloud7 (another procedural cloud, one sun, σ_s 12, σ_a 1), plume_sun (plume, another
             sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999)
   phase     (on request) cloud_g85: the study's cloud at anisotropy 0.85; cloud_back: its sun moved
-            behind it; cloud_back_g85: that at anisotropy 0.85
+            behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
+            plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2)
 
     .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...]
 """
@@ -66,6 +67,19 @@ def cloud_anisotropic(ctx):
     return lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, "anisotropy": 0.85}), camera
 
 
+def cloud7_g6(ctx):
+    """cloud7 at anisotropy 0.6."""
+    scene, camera = cloud7(ctx)
+    return lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, "anisotropy": 0.6}), camera
+
+
+def plume_sun_two_lobe(ctx):
+    """plume_sun with a two-lobe phase (0.8 forward, -0.3 backward, weight 0.2)."""
+    scene, camera = plume_sun(ctx)
+    shading = {**scene.shading, "anisotropy": 0.8, "anisotropy_back": -0.3, "anisotropy_back_weight": 0.2}
+    return lg.Scene(scene.volume, scene.lights, context=ctx, **shading), camera
+
+
 @dataclass
 class Case:
     name: str
@@ -93,6 +107,8 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
         Case("cloud_back", size(320, 180), cloud_back, 1024, True),
         Case("cloud_back_g85", size(320, 180), lambda ctx: cloud_back(ctx, 0.85), 1024, True),
+        Case("cloud7_g6", size(320, 180), cloud7_g6, 1024, True),
+        Case("plume_sun_2lobe", size(216, 288), plume_sun_two_lobe, 512, True),
     ]}
 
 

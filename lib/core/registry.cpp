@@ -167,11 +167,10 @@ std::vector<ParamSpec> buildRegistry() {
                  "98% quantile of the probes' densities); 0 fits none."),
         floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
-        stringParam("msg", "phase_similarity", "on",
+        stringParam("msg", "phase_similarity", "off",
                     "on: with an anisotropic phase, light diffuses through the graph in the similarity "
-                    "relation's reduced medium, scattering * (1 - mean g) (forward scattering carries "
-                    "light further); off: the true coefficients. The probes always sample the phase "
-                    "function exactly."),
+                    "relation's reduced medium, scattering * (1 - mean g); off: in the true medium, "
+                    "which measured closer (docs/trade.md). The probes always sample the phase exactly."),
         floatParam("msg", "skip_below", 0.01, 0, 1, false,
                    "Skip the bake (an MSG of zeros, with a log line) when the probes find multiple "
                    "scattering below this fraction of single scattering; 0 never skips."),

@@ -247,10 +247,12 @@ void checkCompatible(const Scene& graphScene, const Scene& lights) {
              "absorption or scattering; build a new graph for it");
 }
 
-// Bytes of the MSG grid: active density voxels over F^3, dilated (about x8), plus a leaf.
-double msgGridBytes(const Volume& volume, const BakeSettings& settings) {
-    const double voxels = double(volume.activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
-    return voxels * sizeof(Rgb);
+// Bytes of the MSG grid: active density voxels over F^3, dilated (about x8), plus a leaf; four
+// such grids with an anisotropic phase and probes (MsgGrid's angular moments).
+double msgGridBytes(const Scene& scene, const BakeSettings& settings) {
+    const double voxels = double(scene.volume->activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    const bool moments = settings.calibration.enabled && !scene.shading.phase.isotropic();
+    return voxels * sizeof(Rgb) * (moments ? 4 : 1);
 }
 
 // Aggregation in iteration order, then the kernel estimate at every active MSG voxel (§3.9–3.11).
@@ -372,8 +374,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     std::vector<double> seconds(size_t(iterations) * 2, 0.0);
     size_t totalPoints = 0;
     for (const GraphIteration& it : graph.iterations) totalPoints += it.points.size();
-    const Volume& bakeVolume = *lights->volume;
-    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgGridBytes(bakeVolume, settings),
+    context.checkMemory(double(totalPoints) * (3 * sizeof(Rgb) + sizeof(Vec3)) + msgGridBytes(*lights, settings),
                         "baking " + std::to_string(totalPoints) + " graph vertices");
     // Units: one per vertex lit, one per vertex diffused, and the rasterisation as one pass.
     Progress progress(context, "bake", 2 * uint64_t(totalPoints) + 1);
@@ -452,7 +453,7 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
         totalPoints += v.positions.size();
     }
     const Volume& volume = *scene->volume;
-    context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgGridBytes(volume, settings),
+    context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgGridBytes(*scene, settings),
                         "rasterising " + std::to_string(totalPoints) + " graph vertices");
     Progress progress(context, "rasterize", 1);
     const auto t0 = clock::now();

@@ -98,9 +98,15 @@ public:
 
     Rgb directFluence(const Vec3& p, RandomStream& rng) { return walk_.directFluence(p, rng); }
 
-    // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette).
-    Rgb walk(const Vec3& x, RandomStream& rng) {
-        return walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float) { return Rgb(); });
+    // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette),
+    // and in `flux` that of its net flux, luminance only: the fluence arrives travelling against
+    // the walk's first direction ω, so the flux estimate is −ω times its luminance.
+    Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux) {
+        Vec3 first;
+        const Rgb phi = walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float, const Vec3&) { return Rgb(); },
+                                      nullptr, &first);
+        flux = first * -double(phi.luminance());
+        return phi;
     }
 
 private:
@@ -290,6 +296,8 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     const size_t count = static_cast<size_t>(n);
     std::vector<Vec3> positions(count);
     std::vector<Rgb> first(count), second(count), direct(count);
+    std::vector<Vec3> flux(count);
+    const bool directional = !lights.shading.phase.isotropic();
     std::vector<char> found(count, 0);
     Progress progress(context, "calibrate", uint64_t(n));
     context.run([&] {
@@ -301,8 +309,10 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
                 if (!tracer.drawPosition(rng, positions[size_t(p)])) continue;
                 found[size_t(p)] = 1;
                 RandomStream a = rng.split(1), b = rng.split(2), d = rng.split(3);
-                first[size_t(p)] = tracer.walk(positions[size_t(p)], a);
-                second[size_t(p)] = tracer.walk(positions[size_t(p)], b);
+                Vec3 fluxA, fluxB;
+                first[size_t(p)] = tracer.walk(positions[size_t(p)], a, fluxA);
+                second[size_t(p)] = tracer.walk(positions[size_t(p)], b, fluxB);
+                flux[size_t(p)] = (fluxA + fluxB) * 0.5;
                 direct[size_t(p)] = tracer.directFluence(positions[size_t(p)], d);
             }
         });
@@ -314,6 +324,7 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
         out.first.push_back(first[p]);
         out.second.push_back(second[p]);
         out.direct.push_back(direct[p]);
+        if (directional) out.flux.push_back(flux[p]);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -462,6 +473,33 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             }
         });
     });
+    // With the probes' flux, the directional term's grid on the same voxels: the net flux over the
+    // fluence under the same kernel, shrunk towards no direction by priorProbes probes' worth of
+    // the mean fluence where few probes are near.
+    if (probes.flux.size() == n) {
+        grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+        grid.flux->setTransform(grid.grid->transform().copy());
+        grid.flux->tree().topologyUnion(grid.grid->tree());
+        const double priorFluence = settings.priorProbes * sumFluence / double(n);
+        openvdb::tree::LeafManager<openvdb::Vec3STree> fluxLeaves(grid.flux->tree());
+        context.run([&] {
+            fluxLeaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
+                for (auto v = leaf.beginValueOn(); v; ++v) {
+                    const openvdb::Coord c = v.getCoord();
+                    double underFluence = priorFluence;
+                    Vec3 underFlux;
+                    kernelOfProbes.forEach(Vec3(c.x() * h, c.y() * h, c.z() * h), [&](size_t q, float w) {
+                        underFluence += double(w) * fluence[q].luminance();
+                        underFlux = underFlux + probes.flux[q] * double(w);
+                    });
+                    Vec3 r = underFluence > 0 ? underFlux / underFluence : Vec3();
+                    const double magnitude = length(r);
+                    if (magnitude > 1) r = r / magnitude;  // |F| <= φ
+                    v.setValue(openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
+                }
+            });
+        });
+    }
     report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }

@@ -103,6 +103,10 @@ struct ProbeSet {
     std::vector<Vec3> positions;
     std::vector<Rgb> first, second;  // two walks per probe: their difference measures the noise
     std::vector<Rgb> direct;
+    // With an anisotropic phase: the net flux F = ∫ L ω' dω' of the multiply scattered light at
+    // each probe (a luminance vector, from both walks: each estimates the light arriving against
+    // its first direction ω), which the grid's directional term is fitted to. Empty when isotropic.
+    std::vector<Vec3> flux;
     double seconds = 0;
     // Multiply over singly scattered fluence over all probes (luminance); 0 without probes.
     double msToSingle() const;

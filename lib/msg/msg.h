@@ -35,8 +35,11 @@ struct BakeSettings {
     bool escapeEnergy = true;
     int escapeDirections = 16;
     // Diffusion and later orders in the similarity relation's reduced medium (Shading::reduced)
-    // when the phase is anisotropic; the probes sample the phase itself either way.
-    bool phaseSimilarity = true;
+    // when the phase is anisotropic; the probes sample the phase itself either way. Off by
+    // default: the grid holds light scattered once or more, which the reduced medium counts
+    // partly as unscattered (its estimate came out x4-11 low against the probes, the true
+    // medium's x1.1-1.8; after calibration the two are within ±0.02 in error).
+    bool phaseSimilarity = false;
     CalibrationSettings calibration;  // path-traced probes that correct the grid (calibration.h)
     // The light caches vertex lighting reads (the render's defaults, so that one build serves
     // both); disabled: shadow rays are marched.

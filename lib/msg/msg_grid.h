@@ -19,6 +19,13 @@ namespace lg {
 
 struct MsgGrid {
     openvdb::Vec3SGrid::Ptr grid;  // uniform voxels of size h_MS, no translation; background 0
+    // With an anisotropic phase (else null): the multiply scattered light's net flux over its
+    // fluence, F/φ (|F/φ| <= 1, world axes; F = ∫ L ω dω), fitted by the probes on the same
+    // voxels; MsgSampler::directional turns it into the lookup's dependence on the view. Measured
+    // against two alternatives on the four anisotropic scenes of bench/trade/held_out.py
+    // (docs/trade.md): the first-order expansion 1 + 3 ḡ ω·F/φ (clamped at 0) and a second order
+    // from the light's traceless second moment were both worse in error on three of four.
+    openvdb::Vec3SGrid::Ptr flux;
 
     // The grid as a dense lattice over its active box and a voxel of zeros around it: the same
     // trilinear values without a tree walk or leaf-crossing stencils. Made on the first lookup
@@ -58,7 +65,13 @@ public:
     explicit MsgSampler(const Msg& msg)
         : msg_(msg), grid_(*msg.grid().grid), dense_(msg.grid().dense()), inverseVoxel_(1.0 / msg.voxelSize()),
           density_(*msg.scene().volume->grids().density), densityMap_(*msg.scene().volume->grids().density),
-          response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {}
+          response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {
+        const Phase& phase = msg.scene().shading.phase;
+        if (msg.grid().flux && !phase.isotropic()) {
+            flux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().flux);
+            meanCosine_ = phase.meanCosine();
+        }
+    }
 
     // The raw MSG value M(x): diffused vertex light, trilinear between MSG voxel centres.
     Rgb raw(const openvdb::Vec3d& world) const {
@@ -76,10 +89,35 @@ public:
         return raw * (mask * response_(rho));
     }
 
-    // The in-scattering source radiance: what lg_render_tile weights by T (1 - e^{-σ_t Δ}).
+    // The in-scattering source radiance: what lg_render_tile weights by T (1 - e^{-σ_t Δ}),
+    // scattered isotropically (without a direction, or with an isotropic phase).
     Rgb radiance(Rgb raw, float rho) const {
         const Shading& s = msg_.scene().shading;
         return fluence(raw, rho) * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale);
+    }
+    // The same seen along a camera ray of unit direction `view` at `world`: with an anisotropic
+    // phase and the bake's flux grid, times the directional factor (MsgGrid::flux).
+    Rgb radiance(Rgb raw, float rho, const openvdb::Vec3d& world, const Vec3& view) const {
+        const Rgb isotropic = radiance(raw, rho);
+        return flux_ ? isotropic * directional(world, view) : isotropic;
+    }
+    // That factor alone, for light scattered at `world` to travel along ω = −view (1 without the
+    // flux grid): the light's directional lobe, scattered by the phase, as a von Mises–Fisher
+    // lobe about F: κ e^{κ ω·F/|F|} / sinh κ, whose mean cosine A(κ) = coth κ − 1/κ is the light's
+    // |F|/φ times the phase's ḡ (convolution multiplies mean cosines). It averages to 1 over the
+    // sphere, is 1 + 3 ḡ ω · F/φ to first order, and stays positive and peaked where the light
+    // is strongly directional (a truncated first-order expansion would go negative there).
+    float directional(const openvdb::Vec3d& world, const Vec3& view) const {
+        if (!flux_) return 1.0f;
+        const openvdb::Vec3s r = flux_->sample(world * inverseVoxel_);
+        const double along = -(r.x() * view.x + r.y() * view.y + r.z() * view.z);  // ω · F/φ
+        const double magnitude = std::sqrt(double(r.lengthSqr()));
+        const double a = std::min(std::fabs(meanCosine_) * magnitude, 0.95);
+        if (!(a > 1e-4)) return float(1 + 3 * meanCosine_ * along);
+        const double kappa = a * (3 - a * a) / (1 - a * a);  // A⁻¹(a), Banerjee et al.'s approximation
+        const double cosine = (meanCosine_ < 0 ? -along : along) / magnitude;
+        // κ e^{κc} / sinh κ = 2κ e^{κ(c − 1)} / (1 − e^{−2κ}), without overflow.
+        return float(2 * kappa * std::exp(kappa * (cosine - 1)) / -std::expm1(-2 * kappa));
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
@@ -101,6 +139,8 @@ private:
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
     float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup
+    std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups
+    double meanCosine_ = 0;  // the phase's ḡ
 };
 
 }  // namespace lg

@@ -36,6 +36,7 @@ DensityResponse parseResponse(const std::string& text, const std::string& path) 
 }
 
 constexpr const char* kGridName = "ms";
+constexpr const char* kFluxGridName = "ms_flux";  // MsgGrid::flux, with an anisotropic phase
 constexpr const char* kFormatKey = "lightgraph_msg_format";
 constexpr int kFormatVersion = 1;
 
@@ -69,11 +70,17 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
         response << (k ? " " : "") << q.response.logDensity[k] << ':' << q.response.factor[k];
     grid->insertMeta("lightgraph_density_response", openvdb::StringMetadata(response.str()));
     openvdb::GridPtrVec grids{grid};
+    if (msg.grid().flux) {
+        auto flux = msg.grid().flux->deepCopy();
+        flux->setName(kFluxGridName);
+        grids.push_back(flux);
+    }
     if (withVolume) {
-        // One file a host loads as a volume object: its density (and emission) with the ms grid.
+        // One file a host loads as a volume object: its density (and emission) with the ms grids.
         const VolumeGrids& volume = msg.scene().volume->grids();
-        if (volume.density->getName() == kGridName || (volume.emission && volume.emission->getName() == kGridName))
-            fail(Status::InvalidArgument, "the volume has a grid named 'ms' already");
+        for (const std::string name : {kGridName, kFluxGridName})
+            if (volume.density->getName() == name || (volume.emission && volume.emission->getName() == name))
+                fail(Status::InvalidArgument, "the volume has a grid named '" + name + "' already");
         grids.push_back(volume.density);
         if (volume.emission) grids.push_back(volume.emission);
     }
@@ -88,8 +95,8 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
 
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
-    openvdb::GridBase::Ptr base;
-    const VdbLayout layout = checkVdbLayout(path, {kGridName});  // before OpenVDB parses anything
+    openvdb::GridBase::Ptr base, fluxBase;
+    const VdbLayout layout = checkVdbLayout(path, {kGridName, kFluxGridName});  // before OpenVDB parses anything
     try {
         openvdb::io::File file(path);
         file.open(false);
@@ -98,6 +105,11 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
         if (!layout.checked(kGridName))
             fail(Status::Format, "grid 'ms' in '" + path + "' is not a vec3s grid LightGraph can check");
         base = file.readGrid(kGridName);
+        if (file.hasGrid(kFluxGridName)) {
+            if (!layout.checked(kFluxGridName))
+                fail(Status::Format, "grid 'ms_flux' in '" + path + "' is not a vec3s grid LightGraph can check");
+            fluxBase = file.readGrid(kFluxGridName);
+        }
         file.close();
     } catch (const Error&) {
         throw;
@@ -127,6 +139,16 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     }
     auto msgGrid = std::make_unique<MsgGrid>();
     msgGrid->grid = grid;
+    if (fluxBase) {
+        const std::string where = "grid 'ms_flux' in '" + path + "'";
+        auto flux = openvdb::gridPtrCast<openvdb::Vec3SGrid>(fluxBase);
+        if (!flux) fail(Status::Format, where + " is a " + fluxBase->valueType() + " grid, not vec3s");
+        if (flux->transform() != grid->transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
+        for (auto it = flux->cbeginValueOn(); it; ++it)
+            if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
+                fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
+        msgGrid->flux = flux;
+    }
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();

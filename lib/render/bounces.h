@@ -45,9 +45,9 @@ public:
     // direction): b traced collisions, then the MSG; times the shading's artistic MS multipliers.
     Rgb fluence(const Vec3& x, const Vec3& view, RandomStream& rng) {
         const Shading& s = scene_.shading;
-        const Rgb phi = walk_.fluence(x, bounces_, bounces_, rng, [&](const Vec3& y, float) {
+        const Rgb phi = walk_.fluence(x, bounces_, bounces_, rng, [&](const Vec3& y, float, const Vec3& arrived) {
             const float rho = s.primaryDensity(density_.sample(walk_.map().position(y)));
-            return msg_.fluence(msg_.raw(toVdb(y)), rho);
+            return msg_.fluence(msg_.raw(toVdb(y)), rho) * msg_.directional(toVdb(y), arrived);
         }, &view);
         return phi * s.scatterTint * s.scatterScale;
     }

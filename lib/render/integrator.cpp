@@ -210,7 +210,7 @@ struct Integrator::State {
             if (bounces)
                 reservoir.offer(world, T * weight * shading.albedo * float(kInv4Pi), bounceRng);
             else if (multiple)
-                out.multiple += T * weight * multiple->radiance(multiple->raw(toVdb(world)), rho);
+                out.multiple += T * weight * multiple->radiance(multiple->raw(toVdb(world)), rho, toVdb(world), dir);
             T = T * stepT;
             if (settings.cutoff > 0 && T.maxComponent() < settings.cutoff) {
                 if (rng.uniform() < 0.5f) {  // Russian roulette: unbiased termination

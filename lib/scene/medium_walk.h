@@ -104,18 +104,21 @@ public:
 
     // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
     // roulette (or after maxBounces collisions); with bounces = b > 0 it ends at the b-th
-    // collision y_b and adds β_b α remainder(y_b, ρ), `remainder` standing for the multiply
-    // scattered fluence there (the MSG, taken as isotropic). `view` (may be null): the direction
+    // collision y_b and adds β_b α remainder(y_b, ρ, ω_b), `remainder` standing for the multiply
+    // scattered fluence there as seen from the walk arriving along ω_b (the MSG). `view` (may be null): the direction
     // of a camera ray that scatters the result at x; with an anisotropic phase the first direction
     // is then drawn from the phase around it (the estimate stays a fluence for α/(4π) to weigh),
     // else uniformly, as the probes' fluence needs.
+    // `firstDirection` (may be null) receives the walk's first direction: the estimate is that of
+    // light arriving at x travelling against it (what the probes' flux estimate needs).
     template <typename Remainder>
     Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder,
-                const Vec3* view = nullptr) {
+                const Vec3* view = nullptr, Vec3* firstDirection = nullptr) {
         Rgb beta(1.0f), sum;
         Vec3 p = x;
         const bool anisotropic = !shading_.phase.isotropic();
         Vec3 dir = anisotropic && view ? scatter(*view, rng) : uniformSphereDirection(rng);
+        if (firstDirection) *firstDirection = dir;
         const int limit = bounces > 0 ? bounces : maxBounces;
         for (int k = 1; k <= limit; ++k) {
             float rho;
@@ -124,7 +127,7 @@ public:
             if (!collide(p, dir, rng, beta, p, rho)) break;
             sum += beta * (shading_.albedo * directFluence(p, rng, anisotropic ? &dir : nullptr) + emitted(p, rho));
             if (k == bounces) {
-                sum += beta * shading_.albedo * remainder(p, rho);
+                sum += beta * shading_.albedo * remainder(p, rho, dir);
                 break;
             }
             beta = beta * shading_.albedo;

@@ -31,7 +31,8 @@ struct Phase {
     // True for today's 1/(4π): every caller keeps its isotropic arithmetic bit for bit.
     bool isotropic() const { return (forward == 0 || backWeight == 1) && (back == 0 || backWeight == 0); }
 
-    // The mean cosine ḡ of the mix: what the similarity relation σ_s* = σ_s (1 − ḡ) uses.
+    // The mean cosine ḡ of the mix: what the similarity relation σ_s* = σ_s (1 − ḡ) uses, and
+    // the phase's first Legendre coefficient (the directional term of MSG lookups).
     double meanCosine() const { return (1 - backWeight) * forward + backWeight * back; }
 
     // Density per steradian of scattering by angle θ.

@@ -612,6 +612,60 @@ static void probes_report_the_bake_quality(void** state) {
     LG_EXPECT_ERROR(lg_msg_quality(NULL, "probes", &value[0]), LG_ERROR_INVALID_ARGUMENT, "msg");
 }
 
+/* Mean red multiple scattering of `s` with `m` seen from `distance` along unit `from` (towards the origin). */
+static double mean_multiple(const lg_scene* s, const lg_msg* m, const double from[3], double distance, float* out) {
+    const int W = 24, H = 18;
+    lg_params* p = test_params();
+    lg_camera* camera = NULL;
+    lg_aov_buffer b = {LG_AOV_MULTIPLE, 0, out, 3, 3 * W};
+    double sum = 0;
+    int i;
+    LG_CHECK(lg_params_set_float3(p, "position", from[0] * distance, from[1] * distance, from[2] * distance));
+    LG_CHECK(lg_params_set_float3(p, "look_at", 0, 0, 0));
+    LG_CHECK(lg_params_set_float(p, "fov", 35));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    lg_params_destroy(p);
+    LG_CHECK(lg_render_tile(ctx, s, camera, m, NULL, W, H, 0, 0, W, H, &b, 1));
+    for (i = 0; i < W * H; ++i) sum += out[i * 3];
+    lg_camera_release(camera);
+    return sum / (W * H);
+}
+
+/* With a forward-scattering phase the bake records the light's angular moments: seen looking
+ * into the light (the camera downstream of the sun) the cloud's multiple scattering gains on
+ * the view from the sun's side by far more than with the isotropic phase; the moments survive
+ * the MSG cache bit for bit. */
+static void anisotropic_multiple_scattering_follows_the_view(void** state) {
+    const double n = sqrt(0.25 + 1 + 0.09);
+    const double downstream[3] = {0.5 / n, -1 / n, -0.3 / n}, upstream[3] = {-0.5 / n, 1 / n, 0.3 / n};
+    float* a = (float*)calloc(24 * 18 * 3, sizeof(float));
+    float* b = (float*)calloc(24 * 18 * 3, sizeof(float));
+    lg_scene* forward = scene_with(cloud, sun, "anisotropy", 0.85);
+    lg_graph* g = graph_of(ctx, forward, 4, 0);
+    lg_msg *m = NULL, *back = NULL;
+    char path[1024];
+    double isotropic_gain, forward_gain;
+    (void)state;
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    isotropic_gain = mean_multiple(scene, msg, downstream, 4, a) / mean_multiple(scene, msg, upstream, 4, a);
+    forward_gain = mean_multiple(forward, m, downstream, 4, a) / mean_multiple(forward, m, upstream, 4, a);
+    print_message("downstream / upstream multiple scattering: isotropic %.3f, g = 0.85 %.3f\n", isotropic_gain,
+                  forward_gain);
+    assert_true(forward_gain > 2 * isotropic_gain);
+    snprintf(path, sizeof path, "%s/cloud_forward_ms.vdb", test_tmp_dir());
+    LG_CHECK(lg_msg_write(m, path));
+    LG_CHECK(lg_msg_read(ctx, forward, path, &back));
+    mean_multiple(forward, m, downstream, 4, a);
+    mean_multiple(forward, back, downstream, 4, b);
+    assert_memory_equal(a, b, sizeof(float) * 24 * 18 * 3);
+    lg_msg_release(back);
+    lg_msg_release(m);
+    lg_graph_release(g);
+    lg_scene_release(forward);
+    free(a);
+    free(b);
+}
+
 /* Calibration off gives the graph's own estimate: the same active voxels, values that differ
  * from the calibrated ones by a positive, finite factor; bad calibration parameters are errors. */
 static void calibration_corrects_the_graph_estimate(void** state) {
@@ -765,6 +819,7 @@ int main(void) {
         cmocka_unit_test(rendering_adds_multiple_scattering),
         cmocka_unit_test(graph_and_bake_can_be_cancelled),
         cmocka_unit_test(probes_report_the_bake_quality),
+        cmocka_unit_test(anisotropic_multiple_scattering_follows_the_view),
         cmocka_unit_test(calibration_corrects_the_graph_estimate),
         cmocka_unit_test(negligible_multiple_scattering_skips_the_bake),
         cmocka_unit_test(traced_bounces_are_deterministic_and_consistent),

@@ -1,5 +1,7 @@
 """Writes the small Mitsuba 3 references of tests/reference/test_multiple_scattering.py: for each
-study scene of bench/trade (cloud, plume, fire, thick) at 64x36 (36x48 for the portrait ones),
+study scene of bench/trade (cloud, plume, fire, thick) and of the study's cloud at anisotropy 0.85
+lit from the camera's side and from behind (cloud_g85, cloud_back_g85) at 64x36 (36x48 for the
+portrait ones),
 the luminance of the full path-traced image and of its multiple-scattering part (full minus
 max_depth 2), each as the mean of two independent halves with the per-pixel standard deviation of
 that mean, in float16. A few minutes; run it again when a study scene changes:
@@ -19,8 +21,9 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "bench" / "trade"))
 import held_out  # noqa: E402  (the study scenes' single definition)
 
-SIZES = {"cloud": (64, 36), "plume": (36, 48), "fire": (36, 48), "thick": (64, 36)}
-SPP = {"cloud": 4096, "plume": 2048, "fire": 2048, "thick": 2048}
+SIZES = {"cloud": (64, 36), "plume": (36, 48), "fire": (36, 48), "thick": (64, 36),
+         "cloud_g85": (64, 36), "cloud_back_g85": (64, 36)}
+SPP = {"cloud": 4096, "plume": 2048, "fire": 2048, "thick": 2048, "cloud_g85": 4096, "cloud_back_g85": 4096}
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 
 

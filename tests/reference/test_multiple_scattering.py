@@ -63,6 +63,24 @@ def test_multiple_scattering_matches_the_path_traced_reference(name):
     assert np.isfinite(estimated) and 0 <= estimated < 1
 
 
+@pytest.mark.parametrize("name", ["cloud_g85", "cloud_back_g85"])
+def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name):
+    """The study's cloud at anisotropy 0.85, lit from the camera's side and from behind: the MSG's
+    directional term (MsgGrid::flux) must keep the MS energy within 0.85-1.15 either way (an
+    isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90, bench/trade/held_out.py).
+    The in-volume errors are far from the isotropic targets (0.40 / 0.39 at 160x90; docs/trade.md):
+    bounded here at 0.5 MS and 0.45 full so a regression shows."""
+    ref = reference(name)
+    ms, beauty, mask, msg = render(name, ref)
+    energy = ms[mask].mean() / ref["ms"][mask].mean()
+    ms_error = rel_error(ms, ref["ms"], ref["ms_std"], mask)
+    full_error = rel_error(beauty, ref["full"], ref["full_std"], mask)
+    print(f"{name}: MS energy x{energy:.3f}, MS error {ms_error:.3f}, full error {full_error:.3f}")
+    assert 0.85 <= energy <= 1.15
+    assert ms_error <= 0.5
+    assert full_error <= 0.45
+
+
 def test_without_calibration_the_held_out_energy_is_off():
     """The uncalibrated graph estimate on the plume is far from the reference: the comparison
     above can fail, and the probes are what makes it pass."""
@@ -75,8 +93,13 @@ def test_without_calibration_the_held_out_energy_is_off():
     assert not (0.85 <= energy <= 1.15 and ms_error <= 0.30)
 
 
-def test_traced_bounces_match_a_brute_force_path_tracer():
-    """ms_bounces = 24 on a homogeneous box of albedo 0.6: the MSG then only stands for light
+@pytest.mark.parametrize("phase", [{}, {"anisotropy": 0.85}, {"anisotropy": 0.8, "anisotropy_back": -0.4,
+                                                               "anisotropy_back_weight": 0.3}],
+                         ids=["isotropic", "g0.85", "two-lobe"])
+def test_traced_bounces_match_a_brute_force_path_tracer(phase):
+    """ms_bounces = 24 on a homogeneous box of albedo 0.6, isotropic and anisotropic (the walks
+    then draw every direction from the phase, the first around the camera ray, and weigh their
+    next-event estimates by it): the MSG then only stands for light
     scattered 25 times or more (≈ 0.6^24 of it, 5e-6), so the traced estimator's mean must equal
     Mitsuba's brute-force multiple scattering (full − max_depth 2) within three standard errors
     of the two means (per-pixel variances from independent halves), plus the 1% that the single
@@ -87,7 +110,7 @@ def test_traced_bounces_match_a_brute_force_path_tracer():
     density = np.full((12, 12, 12), 3.0, dtype=np.float32)
     volume = lg.Volume.from_dense(density, 1 / 12, (-0.5, -0.5, -0.5), context=ctx)
     scene = lg.Scene(volume, [lg.DistantLight(direction=(0.4, -1, -0.25), intensity=2.0, context=ctx)],
-                     scattering=(0.96,) * 3, absorption=(0.64,) * 3, context=ctx)
+                     scattering=(0.96,) * 3, absorption=(0.64,) * 3, context=ctx, **phase)
     camera = lg.Camera(position=(1.2, 0.8, 2.6), look_at=(0, 0, 0), fov=45, context=ctx)
     w, h = 32, 24
     msg = lg.Msg.bake(lg.Graph(scene, iterations=4, context=ctx), context=ctx)
