@@ -264,10 +264,10 @@ def test_demo_renders(tmp_path):
     assert "multiple" in exr_channels(tmp_path / "d.exr")
 
 
-@pytest.mark.parametrize("name", ["cloud", "plume", "fire"])
+@pytest.mark.parametrize("name", ["cloud", "cloud_backlit", "plume", "fire"])
 def test_example_scenes_render(tmp_path, name):
     scene = ROOT / "examples" / "scenes" / f"{name}.json"
-    if name != "cloud" and not (DATA / "plume_f050.vdb").exists():
+    if not name.startswith("cloud") and not (DATA / "plume_f050.vdb").exists():
         pytest.skip("shared data not available")
     result = run("render", scene, "-o", tmp_path / "e.exr", "--preview", tmp_path / "e.png", "-q",
                  "--set", "render.width=24", "--set", "render.height=32", "--set", "render.samples=1",
