@@ -80,11 +80,12 @@ def _output_path(obj) -> str:
     return os.path.join(directory, f"{bpy.path.clean_name(obj.name)}_lightgraph.vdb")
 
 
-def _wire_material(material, node, settings, density_attribute: str, response=()) -> None:
+def _wire_material(material, node, settings, density_attribute: str, response=(), mean_cosine: float = 0.0) -> None:
     """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(max(ρ, ρ₀), 0, 1)^p × g(ρ) × scale / 4π,
     ρ = Density × grid value, ρ₀ the response's first knot (0 without one), g the bake's density response (knots (ln ρ, factor), piecewise
     linear, built from clamped Map Range nodes): our renderer's LG_MSG_EMISSION per unit length,
-    on camera rays only so Cycles does not scatter it again."""
+    on camera rays only so Cycles does not scatter it again. With an anisotropic phase (mean
+    cosine ḡ ≠ 0) also times the directional lobe lg_render_tile applies (_lobe_nodes)."""
     tree = material.node_tree
     nodes, links = tree.nodes, tree.links
     for old in [n for n in nodes if n.name.startswith(NODE_PREFIX)]:
@@ -124,12 +125,60 @@ def _wire_material(material, node, settings, density_attribute: str, response=()
     links.new(path.outputs["Is Camera Ray"], camera_only.inputs[1])
     strength = add("ShaderNodeMath", "strength", operation="MULTIPLY")
     strength.inputs[1].default_value = settings.scale / (4 * math.pi)
-    links.new(camera_only.outputs[0], strength.inputs[0])
+    if mean_cosine != 0:
+        directional = add("ShaderNodeMath", "directional", operation="MULTIPLY")
+        links.new(camera_only.outputs[0], directional.inputs[0])
+        links.new(_lobe_nodes(add, links, mean_cosine), directional.inputs[1])
+        links.new(directional.outputs[0], strength.inputs[0])
+    else:
+        links.new(camera_only.outputs[0], strength.inputs[0])
     tint = add("ShaderNodeVectorMath", "scattering", operation="MULTIPLY")
     tint.inputs[1].default_value = tuple(node.inputs["Color"].default_value[:3])
     links.new(ms.outputs["Vector"], tint.inputs[0])
     links.new(tint.outputs[0], node.inputs["Emission Color"])
     links.new(strength.outputs[0], node.inputs["Emission Strength"])
+
+
+def _lobe_nodes(add, links, mean_cosine: float):
+    """MsgSampler::directional as nodes: with r = ms_flux (F/φ, object space) and ω the direction
+    to the eye (Geometry's Incoming, into object space), 2κ e^{κ(c − 1)} / (1 − e^{−2κ}) with
+    c = sign(ḡ) ω·r/|r|, a = min(|ḡ| |r|, 0.95) and κ = a (3 − a²)/(1 − a²)."""
+    def math_node(name, operation, a=None, b=None):
+        n = add("ShaderNodeMath", name, operation=operation)
+        for index, value in enumerate((a, b)):
+            if value is None:
+                continue
+            if isinstance(value, (int, float)):
+                n.inputs[index].default_value = float(value)
+            else:
+                links.new(value, n.inputs[index])
+        return n.outputs[0]
+
+    flux = add("ShaderNodeAttribute", "ms_flux", attribute_name="ms_flux", attribute_type="GEOMETRY")
+    geometry = add("ShaderNodeNewGeometry", "geometry")
+    to_object = add("ShaderNodeVectorTransform", "incoming in object space", vector_type="VECTOR",
+                    convert_from="WORLD", convert_to="OBJECT")
+    links.new(geometry.outputs["Incoming"], to_object.inputs[0])
+    towards_eye = add("ShaderNodeVectorMath", "towards eye", operation="NORMALIZE")
+    links.new(to_object.outputs[0], towards_eye.inputs[0])
+    along = add("ShaderNodeVectorMath", "along", operation="DOT_PRODUCT")
+    links.new(towards_eye.outputs[0], along.inputs[0])
+    links.new(flux.outputs["Vector"], along.inputs[1])
+    magnitude = add("ShaderNodeVectorMath", "|r|", operation="LENGTH")
+    links.new(flux.outputs["Vector"], magnitude.inputs[0])
+    length = magnitude.outputs["Value"]
+    cosine = math_node("c", "DIVIDE", along.outputs["Value"], math_node("|r| floor", "MAXIMUM", length, 1e-6))
+    if mean_cosine < 0:
+        cosine = math_node("c sign", "MULTIPLY", cosine, -1.0)
+    a = math_node("a", "MAXIMUM", math_node("a cap", "MINIMUM", math_node("g|r|", "MULTIPLY", length, abs(mean_cosine)),
+                                             0.95), 1e-4)
+    a2 = math_node("a²", "MULTIPLY", a, a)
+    kappa = math_node("κ", "DIVIDE", math_node("a(3-a²)", "MULTIPLY", a, math_node("3-a²", "SUBTRACT", 3.0, a2)),
+                      math_node("1-a²", "SUBTRACT", 1.0, a2))
+    peak = math_node("e^κ(c-1)", "EXPONENT", math_node("κ(c-1)", "MULTIPLY", kappa,
+                                                       math_node("c-1", "SUBTRACT", cosine, 1.0)))
+    tail = math_node("1-e^-2κ", "SUBTRACT", 1.0, math_node("e^-2κ", "EXPONENT", math_node("-2κ", "MULTIPLY", kappa, -2.0)))
+    return math_node("lobe", "DIVIDE", math_node("2κ e", "MULTIPLY", math_node("2κ", "MULTIPLY", kappa, 2.0), peak), tail)
 
 
 def _response_nodes(add, links, rho_socket, mask_socket, response):
@@ -204,7 +253,9 @@ def bake(context, obj) -> Dict[str, Any]:
     volume_data.filepath = output
     volume_data.grids.load()
     volume_data.render.precision = "FULL"
-    _wire_material(material, node, settings, density_attribute, msg.density_response)
+    # Without the bake's ms_flux grid (isotropic, or a skipped bake) the attribute reads zero and
+    # the lobe is 1.
+    _wire_material(material, node, settings, density_attribute, msg.density_response, shading["anisotropy"])
     context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
     return {"graph_reused": reused, "graph_seconds": graph_seconds,
             "bake_seconds": time.perf_counter() - start - graph_seconds, "path": output}

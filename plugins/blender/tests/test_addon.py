@@ -183,3 +183,38 @@ def test_principled_anisotropy_is_our_phase(registered, tmp_path):
     tree.links.new(tree.nodes.new("ShaderNodeValue").outputs[0], node.inputs["Anisotropy"])
     with pytest.raises(ValueError, match="Anisotropy input is driven by nodes"):
         convert.shading_of(node)
+
+
+def test_forward_scattering_wires_the_directional_lobe(registered, tmp_path):
+    """With Anisotropy 0.85 the wired emission carries the MSG's directional lobe: Cycles' multiple
+    scattering (with LightGraph minus single) agrees with our renderer's MS AOV of the same bake,
+    which applies the lobe per camera ray, from the sun's side and from behind; without the lobe
+    the two would differ by the lobe itself (x0.4-1.5 on the study's cloud)."""
+    scene, obj = build_scene(tmp_path)
+    node = convert.principled_volume(obj.active_material)
+    node.inputs["Anisotropy"].default_value = 0.85
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.lightgraph.bake() == {"FINISHED"}
+    tree = obj.active_material.node_tree
+    assert any(n.name == addon.NODE_PREFIX + "ms_flux" for n in tree.nodes)
+    baked = obj.data.lightgraph.baked_path
+    volume = lg.Volume.open(baked, density_grid="density", emission_grid="")
+    settings = obj.data.lightgraph
+    ours_scene = lg.Scene(volume, convert.lights_of(scene, obj), **convert.shading_of(node),
+                          scatter_scale=settings.scale, scatter_mask_power=settings.mask_power)
+    msg = lg.Msg.read(ours_scene, baked)
+    ratios = []
+    for side, rotation in (("front", (math.radians(90), 0.0, 0.0)), ("back", (math.radians(90), 0.0, math.radians(180)))):
+        cam = scene.objects["camera"]
+        cam.rotation_euler = rotation
+        cam.location = (1.0, -3.6, 1.5) if side == "front" else (1.0, 5.6, 1.5)
+        with_lg, _ = render(scene, tmp_path, f"lg_{side}", samples=32)
+        tree_links = [l for l in tree.links if l.to_node == node and l.to_socket.name == "Emission Strength"]
+        strength = tree_links[0].from_socket
+        tree.links.remove(tree_links[0])
+        single, _ = render(scene, tmp_path, f"single_{side}", samples=32)
+        tree.links.new(strength, node.inputs["Emission Strength"])
+        ours = lg.render(ours_scene, convert.camera_of(scene, obj), W, H, aovs=("multiple",), msg=msg, samples=16)
+        ratios.append((with_lg - single).mean() / ours["multiple"].mean())
+    print(f"Cycles MS / ours with the lobe: front {ratios[0]:.3f}, back {ratios[1]:.3f}")
+    assert all(0.8 < r < 1.25 for r in ratios)
