@@ -121,8 +121,9 @@ def test_anisotropic_box(phase, side):
     volume = lg.Volume.from_dense(density, 1 / 16, (-0.5, -0.5, -0.5))
     eye = (1.2, 0.8, 2.6)
     scene = lg.Scene(volume, [lg.DistantLight(direction=lit_from(eye, side), intensity=2.0)], **PHASES[phase])
-    # The light cache is 1.8-3% dark on this sharp-edged box's shadowed faces, isotropic too (its
-    # lattice is at most voxel-fine); the phase itself is what the exact path's 0.5% checks.
+    # The light cache is 1.8-3% dark on this sharp-edged box lit from behind, isotropic too (its
+    # lattice, at most voxel-fine, smooths the depth's jump where the light grazes the faces); the
+    # phase itself is what the exact path's 0.5% checks.
     compare(scene, lg.Camera(position=eye, look_at=(0, 0, 0), fov=45), spp=512, shadow_step=1,
             defaults_mean=0.01 if side == "front" else 0.04, **PHASE_EXACT)
 
