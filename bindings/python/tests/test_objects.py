@@ -205,6 +205,8 @@ def test_an_exception_in_the_progress_callback_cancels_and_is_raised(reference_s
 def test_tqdm_progress_adapter(reference_scene):
     import io
 
+    pytest.importorskip("tqdm", reason="the progress adapter needs tqdm (extra 'progress')")
+
     scene, _, _ = reference_scene
     shown = io.StringIO()
     progress = lg.TqdmProgress(file=shown)

@@ -118,7 +118,7 @@ def test_check_image_path_refuses_what_write_image_would_and_writes_nothing(cont
 
 
 def test_write_image_round_trips_through_openexr(context, reference_scene, tmp):
-    import OpenEXR
+    OpenEXR = pytest.importorskip("OpenEXR", reason="the OpenEXR package (extra 'test') reads the file back")
 
     images = render_reference(context, *reference_scene)
     path = tmp / "frame.exr"
