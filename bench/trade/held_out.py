@@ -56,7 +56,7 @@ def cloud_back(ctx, anisotropy: float = 0.0):
     """The study's cloud (volume, density, sky, camera) with its sun moved behind it, travelling
     towards the camera 30° off the view axis: where a forward-scattering phase shows the lining."""
     scene, camera = scenes.cloud(ctx)
-    sun, sky = scene.lights
+    _, sky = scene.lights
     behind = lg.DistantLight(direction=(0.35, -0.38, 0.86), color=(1.0, 0.9, 0.78), intensity=7.0, context=ctx)
     return lg.Scene(scene.volume, [behind, sky], context=ctx, **{**scene.shading, "anisotropy": anisotropy}), camera
 

@@ -455,51 +455,48 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     report.energyError = sumFluence > 0 ? std::sqrt(sumNoise) / sumFluence : 0;
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 
-    // Apply: every active MSG voxel times the correction at its centre.
+    // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
+    // the same kernel pass fills the directional term's grid on the same voxels: the net flux
+    // over the fluence, shrunk towards no direction by priorProbes probes' worth of the mean
+    // fluence where few probes are near.
+    const bool directional = probes.flux.size() == n;
+    if (directional) {
+        grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+        grid.flux->setTransform(grid.grid->transform().copy());
+        grid.flux->tree().topologyUnion(grid.grid->tree());
+    }
+    const double priorFluence = settings.priorProbes * sumFluence / double(n);
     openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid.grid->tree());
     const double h = grid.grid->voxelSize().x();
     context.run([&] {
         leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
+            // The same topology: each task writes its own leaf of both grids.
+            auto* fluxLeaf = directional ? grid.flux->tree().probeLeaf(leaf.origin()) : nullptr;
             for (auto v = leaf.beginValueOn(); v; ++v) {
                 const openvdb::Coord c = v.getCoord();
                 Rgb underFluence, underGraph;
+                double underLuminance = priorFluence;
+                Vec3 underFlux;
                 kernelOfProbes.forEach(Vec3(c.x() * h, c.y() * h, c.z() * h), [&](size_t q, float w) {
                     underFluence += fluence[q] * w;
                     underGraph += graph[q] * w;
+                    if (fluxLeaf) {
+                        underLuminance += double(w) * fluence[q].luminance();
+                        underFlux = underFlux + probes.flux[q] * double(w);
+                    }
                 });
                 const Rgb k = shrink(underFluence, underGraph);
                 const openvdb::Vec3s m = *v;
                 v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
+                if (fluxLeaf) {
+                    Vec3 r = underLuminance > 0 ? underFlux / underLuminance : Vec3();
+                    const double magnitude = length(r);
+                    if (magnitude > 1) r = r / magnitude;  // |F| <= φ
+                    fluxLeaf->setValueOnly(v.pos(), openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
+                }
             }
         });
     });
-    // With the probes' flux, the directional term's grid on the same voxels: the net flux over the
-    // fluence under the same kernel, shrunk towards no direction by priorProbes probes' worth of
-    // the mean fluence where few probes are near.
-    if (probes.flux.size() == n) {
-        grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
-        grid.flux->setTransform(grid.grid->transform().copy());
-        grid.flux->tree().topologyUnion(grid.grid->tree());
-        const double priorFluence = settings.priorProbes * sumFluence / double(n);
-        openvdb::tree::LeafManager<openvdb::Vec3STree> fluxLeaves(grid.flux->tree());
-        context.run([&] {
-            fluxLeaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
-                for (auto v = leaf.beginValueOn(); v; ++v) {
-                    const openvdb::Coord c = v.getCoord();
-                    double underFluence = priorFluence;
-                    Vec3 underFlux;
-                    kernelOfProbes.forEach(Vec3(c.x() * h, c.y() * h, c.z() * h), [&](size_t q, float w) {
-                        underFluence += double(w) * fluence[q].luminance();
-                        underFlux = underFlux + probes.flux[q] * double(w);
-                    });
-                    Vec3 r = underFluence > 0 ? underFlux / underFluence : Vec3();
-                    const double magnitude = length(r);
-                    if (magnitude > 1) r = r / magnitude;  // |F| <= φ
-                    v.setValue(openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
-                }
-            });
-        });
-    }
     report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }

@@ -15,18 +15,14 @@ target_compile_options(test_vdb_layout PRIVATE ${LG_WARNINGS})
 add_test(NAME test_vdb_layout COMMAND test_vdb_layout)
 set_tests_properties(test_vdb_layout PROPERTIES LABELS "c" TIMEOUT 300 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
 
-# The calibration's density response (header only).
-add_executable(test_density_response test_density_response.cpp)
-target_include_directories(test_density_response PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(test_density_response PRIVATE PkgConfig::CMOCKA)
-target_compile_options(test_density_response PRIVATE ${LG_WARNINGS})
-add_test(NAME test_density_response COMMAND test_density_response)
-set_tests_properties(test_density_response PROPERTIES LABELS "c" TIMEOUT 60)
-
-# The phase function: normalisation, mean cosine, sampling against evaluation (header only).
-add_executable(test_phase test_phase.cpp)
-target_include_directories(test_phase PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(test_phase PRIVATE PkgConfig::CMOCKA)
-target_compile_options(test_phase PRIVATE ${LG_WARNINGS})
-add_test(NAME test_phase COMMAND test_phase)
-set_tests_properties(test_phase PROPERTIES LABELS "c" TIMEOUT 60)
+# Tests of header-only parts of the core.
+function(lg_header_test name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA)
+  target_compile_options(${name} PRIVATE ${LG_WARNINGS})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "c" TIMEOUT 60)
+endfunction()
+lg_header_test(test_density_response)  # the calibration's density response
+lg_header_test(test_phase)  # the phase function: normalisation, mean cosine, sampling against evaluation
