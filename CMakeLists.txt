@@ -77,6 +77,7 @@ add_library(lightgraph_objects OBJECT
   lib/render/integrator.cpp
   lib/render/settings.cpp
   lib/render/tile.cpp
+  lib/image/color.cpp
   lib/image/image_io.cpp
   lib/api/api_core.cpp
   lib/api/api_objects.cpp

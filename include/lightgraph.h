@@ -128,6 +128,44 @@ LG_API lg_status lg_context_set_progress_callback(lg_context* context, lg_progre
 LG_API lg_status lg_context_set_memory_limit(lg_context* context, uint64_t bytes);
 
 /* ============================================================================================
+ * Colour management (OpenColorIO)
+ * ========================================================================================== */
+
+/* Loads the OpenColorIO config that colours are managed by on this context: `path` names a .ocio
+ * file; NULL or "" restores the default ($OCIO when set, else the library's built-in config:
+ * linear Rec.709 scene, sRGB display). Rendering happens in the config's scene_linear role, the
+ * working space. Objects created afterwards convert every colour they take into it, once: light
+ * colours and environment maps (lg_light_create), volume colours and emission-ramp colours
+ * (lg_scene_create); previews and EXRs (lg_image_write) are transformed out of it. Objects made
+ * before keep the working space they were made in; lg_scene_create refuses lights of another,
+ * naming both. Without this call the default config is loaded on first use.
+ * @return LG_OK; LG_ERROR_IO (unreadable file); LG_ERROR_FORMAT (not a valid config);
+ *   LG_ERROR_INVALID_ARGUMENT (NULL context, a config without a scene_linear role). Since 0.3. */
+LG_API lg_status lg_context_set_color_config(lg_context* context, const char* path);
+
+/* The context's config: where it came from (its path, or "built-in") and the name of its working
+ * space (e.g. "Linear Rec.709", "ACEScg"). Either output may be NULL. The strings stay valid as
+ * long as the context. @return LG_OK; LG_ERROR_INVALID_ARGUMENT; the config's load errors
+ * (see lg_context_set_color_config). Since 0.3. */
+LG_API lg_status lg_context_color_config(lg_context* context, const char** source,
+                                         const char** working_space);
+
+/* What lg_color_name lists. */
+#define LG_COLOR_SPACES   0 /* colour spaces, for the *color_space parameters */
+#define LG_COLOR_DISPLAYS 1 /* displays, for the image parameter "display" */
+#define LG_COLOR_VIEWS    2 /* views of a display, for "view" */
+#define LG_COLOR_LOOKS    3 /* looks, for "look" */
+
+/* The number of names of a kind in the context's config, and the name at `index` (in the
+ * config's order; valid as long as the context). `display` selects the display whose views
+ * LG_COLOR_VIEWS lists (NULL or "" for the default display) and is ignored otherwise.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (unknown kind or display, index out of range). Since 0.3. */
+LG_API lg_status lg_color_name_count(lg_context* context, int32_t kind, const char* display,
+                                     size_t* count);
+LG_API lg_status lg_color_name(lg_context* context, int32_t kind, const char* display, size_t index,
+                               const char** name);
+
+/* ============================================================================================
  * Parameters: a dictionary of named, typed values
  * ========================================================================================== */
 
@@ -293,8 +331,12 @@ typedef struct lg_light lg_light;
  *   point:       position, color, intensity (radiant intensity; irradiance falls as 1/d^2)
  *   environment: map (path of an image OpenImageIO reads, lat-long; "" for constant), color,
  *                intensity (radiance scale), rotation (float3, degrees), samples
+ * Colours are converted into the context's working space (lg_context_set_color_config): `color`
+ * from "color_space" ("" for the working space), the map from "map_color_space" ("" for the
+ * file's: what OpenImageIO read from it, e.g. sRGB for an 8-bit PNG, else the config's file
+ * rules), before the map is importance-sampled.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (unknown type, parameter not for this type, bad
- *   value), LG_ERROR_IO / LG_ERROR_FORMAT (map unreadable). Since 0.1. */
+ *   value, a colour space the config lacks), LG_ERROR_IO / LG_ERROR_FORMAT (map unreadable). Since 0.1. */
 LG_API lg_status lg_light_create(lg_context* context, const char* type, const lg_params* params,
                                  lg_light** out);
 LG_API lg_status lg_light_retain(lg_light* light);
@@ -308,9 +350,12 @@ typedef struct lg_scene lg_scene;
 
 /* Creates a scene from a volume, `light_count` lights (may be 0) and shading parameters
  * (scope "shading": density_scale, density_max, shadow_density_scale, absorption, scattering,
- * volume_color, emission_scale, temperature ramp ...). params may be NULL.
- * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL volume, NULL light in the list, bad parameter).
- * Since 0.1. */
+ * volume_color, emission_scale, temperature ramp ...). params may be NULL. The colours
+ * volume_color, scatter_tint and the emission ramp's are converted from "color_space" ("" for the
+ * working space) into the context's working space; absorption and scattering are coefficients of
+ * the working space's channels and are not. The scene renders in the context's working space.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL volume, NULL light in the list, bad parameter,
+ *   a light made under another working space). Since 0.1. */
 LG_API lg_status lg_scene_create(lg_context* context, lg_volume* volume,
                                  lg_light* const* lights, size_t light_count,
                                  const lg_params* params, lg_scene** out);

@@ -17,6 +17,7 @@ add_subdirectory(c)
 add_subdirectory(internal)
 add_subdirectory(bindings)
 add_subdirectory(reference)
+add_subdirectory(color)
 
 # The header compiles as C99 and as C++17, pedantic and warning-free.
 add_library(header_check OBJECT header/header_c99.c header/header_cxx17.cpp)

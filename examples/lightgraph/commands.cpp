@@ -56,8 +56,27 @@ struct Loaded {
     SceneSetup setup;
 };
 
+// The command line's colour options over the scene's own.
+void applyColorOptions(nlohmann::json& scene, const RenderOptions& options) {
+    if (!options.colorConfig.empty()) {
+        char* absolute = realpath(options.colorConfig.c_str(), nullptr);
+        if (!absolute)
+            throw Failure{"--color-config: cannot open '" + options.colorConfig + "': " + std::strerror(errno), LG_ERROR_IO};
+        scene["color_config"] = std::string(absolute);
+        std::free(absolute);
+    }
+    const std::pair<const char*, const std::string*> outputs[] = {
+        {"display", &options.display}, {"view", &options.view}, {"look", &options.look}};
+    for (const auto& [key, value] : outputs) {
+        if (value->empty()) continue;
+        if (!scene.contains("output") || !scene["output"].is_object()) scene["output"] = nlohmann::json::object();
+        scene["output"][key] = *value;
+    }
+}
+
 Loaded load(nlohmann::json scene, const std::string& where, const std::string& baseDir, const RenderOptions& options,
             const CommonOptions& common, ProgressPrinter& progress) {
+    applyColorOptions(scene, options);
     Loaded l;
     check(lg_context_create(l.context.out()));
     check(lg_context_set_threads(l.context.get(), common.threads));
@@ -244,6 +263,11 @@ int runRenderOnDask(const RenderOptions& options, const CommonOptions& common) {
         std::fprintf(stderr, "lightgraph: --contact-sheet and --graph-dump are not available with --dask\n");
         return 2;
     }
+    if (!options.colorConfig.empty() || !options.display.empty() || !options.view.empty() || !options.look.empty()) {
+        std::fprintf(stderr, "lightgraph: with --dask, give the colour config and display/view/look in the scene "
+                             "file (color_config, output.display ...), not as options\n");
+        return 2;
+    }
     const char* python = std::getenv("LIGHTGRAPH_PYTHON");
     std::vector<std::string> args = {python && *python ? python : "python3", "-m", "lightgraph.farm", "render",
                                      options.scenePath, "--dask", options.daskAddress};
@@ -260,10 +284,46 @@ int runRenderOnDask(const RenderOptions& options, const CommonOptions& common) {
     return 1;
 }
 
-int runInfo(const std::string& path, const CommonOptions&) {
+namespace {
+
+void printColorNames(lg_context* context, int32_t kind, const char* display, const char* indent) {
+    size_t count = 0;
+    check(lg_color_name_count(context, kind, display, &count), "--ocio");
+    for (size_t i = 0; i < count; ++i) {
+        const char* name = nullptr;
+        check(lg_color_name(context, kind, display, i, &name), "--ocio");
+        std::printf("%s%s\n", indent, name);
+    }
+}
+
+int printColorConfig(lg_context* context) {
+    const char *source = nullptr, *working = nullptr;
+    check(lg_context_color_config(context, &source, &working), "--ocio");
+    std::printf("OpenColorIO config: %s\nworking space (scene_linear): %s\ncolour spaces:\n", source, working);
+    printColorNames(context, LG_COLOR_SPACES, nullptr, "  ");
+    std::printf("displays and their views:\n");
+    size_t displays = 0;
+    check(lg_color_name_count(context, LG_COLOR_DISPLAYS, nullptr, &displays), "--ocio");
+    for (size_t d = 0; d < displays; ++d) {
+        const char* display = nullptr;
+        check(lg_color_name(context, LG_COLOR_DISPLAYS, nullptr, d, &display), "--ocio");
+        std::printf("  %s\n", display);
+        printColorNames(context, LG_COLOR_VIEWS, display, "    ");
+    }
+    std::printf("looks:\n");
+    printColorNames(context, LG_COLOR_LOOKS, nullptr, "  ");
+    return 0;
+}
+
+}  // namespace
+
+int runInfo(const std::string& path, bool ocio, const std::string& colorConfig, const CommonOptions&) {
     try {
         Context context;
         check(lg_context_create(context.out()));
+        if (!colorConfig.empty()) check(lg_context_set_color_config(context.get(), colorConfig.c_str()), "--color-config");
+        if (ocio) return printColorConfig(context.get());
+        if (path.empty()) throw Failure{"info: give a .vdb file, or --ocio for the colour config", LG_ERROR_INVALID_ARGUMENT};
         lg_vdb_info* info = nullptr;
         check(lg_vdb_inspect(context.get(), path.c_str(), &info));
         size_t count = 0;

@@ -19,6 +19,8 @@ struct RenderOptions {
     std::string contactSheet;  // one PNG with beauty, single, multiple and emission side by side
     std::string graphDumpDir;  // PLY of every graph iteration (the original's -geoDump)
     std::string daskAddress;   // render on a Dask cluster through the Python binding (lightgraph.farm)
+    // Colour management: the scene's color_config and output.display/view/look ("" keeps the scene's).
+    std::string colorConfig, display, view, look;
 };
 
 // `render --dask ADDRESS`: hands the command over to `python -m lightgraph.farm` (the Python
@@ -30,7 +32,9 @@ int runRender(const RenderOptions& options, const CommonOptions& common);
 int renderScene(const nlohmann::json& scene, const std::string& where, const std::string& baseDir,
                 const RenderOptions& options, const CommonOptions& common);
 int runBake(const RenderOptions& options, const CommonOptions& common);
-int runInfo(const std::string& path, const CommonOptions& common);
+// `info FILE.vdb` lists a file's grids; `info --ocio` the colour config's working space, colour
+// spaces, displays with their views, and looks (`colorConfig`, else $OCIO, else the built-in one).
+int runInfo(const std::string& path, bool ocio, const std::string& colorConfig, const CommonOptions& common);
 int runParams(const std::string& scope, const std::string& format);
 
 // Exit code for a failure status: 2 for bad input, 1 for anything else.

@@ -1,6 +1,6 @@
 // `lightgraph`: the command-line renderer, on the public C API only.
 //   lightgraph render SCENE.json [-o out.exr] [--preview out.png] [--set key=value ...]
-//   lightgraph bake SCENE.json -o ms.vdb      lightgraph info FILE.vdb
+//   lightgraph bake SCENE.json -o ms.vdb      lightgraph info FILE.vdb | --ocio
 //   lightgraph params [--scope S] [--format text|markdown]      lightgraph demo
 //   lightgraph render -vdbIn a.vdb -exrOut a.exr ...   (the original LightGraph's flags)
 // Exit codes: 0 ok, 1 runtime error, 2 usage or input error.
@@ -37,6 +37,12 @@ int main(int argc, char** argv) {
                               "Render on a Dask cluster (scheduler address) through the Python binding");
     renderCommand->add_option("--contact-sheet", render.contactSheet,
                               "Also write one PNG with beauty, single, multiple and emission side by side");
+    renderCommand->add_option("--color-config", render.colorConfig,
+                              "OpenColorIO config to render under (default: the scene's color_config, else $OCIO, "
+                              "else the built-in one)");
+    renderCommand->add_option("--display", render.display, "Preview: OpenColorIO display (`info --ocio` lists them)");
+    renderCommand->add_option("--view", render.view, "Preview: OpenColorIO view of the display");
+    renderCommand->add_option("--look", render.look, "Preview: OpenColorIO look");
     addCommon(renderCommand);
 
     RenderOptions bake;
@@ -44,11 +50,15 @@ int main(int argc, char** argv) {
     bakeCommand->add_option("scene", bake.scenePath, "Scene file (.json)")->required();
     bakeCommand->add_option("-o,--output", bake.exrPath, "Multiple-scattering grid (.vdb)")->required();
     bakeCommand->add_option("--set", bake.overrides, "Override a scene value: KEY=VALUE");
+    bakeCommand->add_option("--color-config", bake.colorConfig, "OpenColorIO config to bake under");
     addCommon(bakeCommand);
 
-    std::string infoPath;
-    CLI::App* infoCommand = app.add_subcommand("info", "List the grids of a .vdb file");
-    infoCommand->add_option("file", infoPath, "OpenVDB file")->required();
+    std::string infoPath, infoColorConfig;
+    bool infoOcio = false;
+    CLI::App* infoCommand = app.add_subcommand("info", "List the grids of a .vdb file, or the colour config (--ocio)");
+    infoCommand->add_option("file", infoPath, "OpenVDB file");
+    infoCommand->add_flag("--ocio", infoOcio, "List the OpenColorIO config: working space, spaces, displays, views, looks");
+    infoCommand->add_option("--color-config", infoColorConfig, "OpenColorIO config for --ocio (default $OCIO, else built-in)");
 
     std::string scope, format = "text";
     CLI::App* paramsCommand = app.add_subcommand("params", "Every parameter: type, default, range, description");
@@ -79,7 +89,7 @@ int main(int argc, char** argv) {
     }
     if (*renderCommand) return render.daskAddress.empty() ? runRender(render, common) : runRenderOnDask(render, common);
     if (*bakeCommand) return runBake(bake, common);
-    if (*infoCommand) return runInfo(infoPath, common);
+    if (*infoCommand) return runInfo(infoPath, infoOcio, infoColorConfig, common);
     if (*paramsCommand) return runParams(scope, format);
     if (*demoCommand) return runDemo(demo);
     return 2;

@@ -121,7 +121,7 @@ std::string stringAt(const json& object, const char* key, const std::string& whe
     return v.get<std::string>();
 }
 
-const std::set<std::string> kSections = {"description", "volume", "shading", "lights", "camera",
+const std::set<std::string> kSections = {"description", "color_config", "volume", "shading", "lights", "camera",
                                          "render", "multiple_scattering", "output"};
 
 }  // namespace
@@ -293,6 +293,14 @@ SceneSetup buildScene(lg_context* context, const json& scene, const std::string&
             bad(where, key, "unknown section (sections: " + all + ")");
         }
     SceneSetup setup;
+
+    // The OpenColorIO config every colour of the scene is read under (before any light is made).
+    if (scene.contains("color_config")) {
+        const json& config = scene["color_config"];
+        if (!config.is_string()) bad(where, "color_config", "expected the path of a .ocio file, got " + shown(config));
+        const std::string path = config.get<std::string>().empty() ? "" : resolve(baseDir, config.get<std::string>());
+        check(lg_context_set_color_config(context, path.c_str()), where + ": color_config");
+    }
 
     // volume: a file or a procedural volume.
     if (!scene.contains("volume")) bad(where, "volume", "missing (give \"file\" or \"procedural\")");

@@ -101,6 +101,61 @@ lg_status lg_context_set_memory_limit(lg_context* context, uint64_t bytes) {
     });
 }
 
+lg_status lg_context_set_color_config(lg_context* context, const char* path) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        auto config = lg::ColorConfig::load(path ? path : "");
+        context->context.log(lg::LogLevel::Info, "colour config " + config->source() + ": working space '" +
+                                                     config->workingSpace() + "'");
+        context->setColor(std::move(config));
+    });
+}
+
+lg_status lg_context_color_config(lg_context* context, const char** source, const char** working_space) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        const auto config = context->color();
+        if (source) *source = config->source().c_str();
+        if (working_space) *working_space = config->workingSpace().c_str();
+    });
+}
+
+namespace {
+const std::vector<std::string>& colorNames(lg_context* context, int32_t kind, const char* display) {
+    require(context, "context");
+    using Names = lg::ColorConfig::Names;
+    Names which;
+    switch (kind) {
+    case LG_COLOR_SPACES: which = Names::Spaces; break;
+    case LG_COLOR_DISPLAYS: which = Names::Displays; break;
+    case LG_COLOR_VIEWS: which = Names::Views; break;
+    case LG_COLOR_LOOKS: which = Names::Looks; break;
+    default:
+        lg::fail(lg::Status::InvalidArgument, "kind is " + std::to_string(kind) +
+                                                  "; expected LG_COLOR_SPACES, _DISPLAYS, _VIEWS or _LOOKS");
+    }
+    return context->color()->names(which, display ? display : "");
+}
+}  // namespace
+
+lg_status lg_color_name_count(lg_context* context, int32_t kind, const char* display, size_t* count) {
+    return guard(__func__, [&] {
+        require(count, "count");
+        *count = colorNames(context, kind, display).size();
+    });
+}
+
+lg_status lg_color_name(lg_context* context, int32_t kind, const char* display, size_t index, const char** name) {
+    return guard(__func__, [&] {
+        require(name, "name");
+        const auto& names = colorNames(context, kind, display);
+        if (index >= names.size())
+            lg::fail(lg::Status::InvalidArgument, "index " + std::to_string(index) + " is out of range (count " +
+                                                      std::to_string(names.size()) + ")");
+        *name = names[index].c_str();
+    });
+}
+
 lg_status lg_params_create(lg_params** out) {
     return guard(__func__, [&] {
         require(out, "out");

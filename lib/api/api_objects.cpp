@@ -16,28 +16,85 @@ using lg::api::require;
 
 namespace {
 
+// A colour parameter converted from `space` into the working space. What the working space
+// cannot hold as this parameter (a component below 0, or above `maxValue`) is clamped, with a
+// warning: a colour outside the working space's gamut.
+lg::Rgb colourInWorkingSpace(const lg::Context& context, const lg::ColorConfig& color, const std::string& space,
+                             lg::Rgb value, const std::string& what, float maxValue) {
+    lg::Rgb out = color.toWorking(space, value);
+    bool clamped = false;
+    for (int c = 0; c < 3; ++c) {
+        if (!std::isfinite(out[c]))
+            lg::fail(Status::InvalidArgument, what + " converted from '" + space + "' to '" + color.workingSpace() +
+                                                  "' is not finite");
+        const float held = std::clamp(out[c], 0.0f, maxValue);
+        clamped |= held != out[c];
+        out[c] = held;
+    }
+    if (clamped)
+        context.log(lg::LogLevel::Warning, what + " (" + std::to_string(value.r) + ", " + std::to_string(value.g) +
+                                               ", " + std::to_string(value.b) + ") in '" + space +
+                                               "' lies outside what '" + color.workingSpace() +
+                                               "' holds for it and was clamped");
+    return out;
+}
 
-std::shared_ptr<const lg::Light> makeLight(const std::string& type, const lg::ParamReader& params) {
-    const lg::Rgb tint = lg::toRgb(params.getFloat3("color")) * float(params.getFloat("intensity"));
+std::shared_ptr<const lg::Light> makeLight(const lg::Context& context, const lg::ColorConfig& color,
+                                           const std::string& type, const lg::ParamReader& params) {
+    const std::string space = color.resolve(params.getString("color_space"), "parameter 'color_space' (light)");
+    const lg::Rgb tint = colourInWorkingSpace(context, color, space, lg::toRgb(params.getFloat3("color")),
+                                              "the light's 'color'", HUGE_VALF) *
+                         float(params.getFloat("intensity"));
     if (type == "distant") {
-        params.restrictTo({"direction", "color", "intensity"}, "a distant light");
+        params.restrictTo({"direction", "color", "color_space", "intensity"}, "a distant light");
         return std::make_shared<lg::DistantLight>(params.getFloat3("direction"), tint);
     }
     if (type == "point") {
-        params.restrictTo({"position", "color", "intensity"}, "a point light");
+        params.restrictTo({"position", "color", "color_space", "intensity"}, "a point light");
         return std::make_shared<lg::PointLight>(params.getFloat3("position"), tint);
     }
     if (type == "environment") {
-        params.restrictTo({"map", "color", "intensity", "rotation", "samples"}, "an environment light");
+        params.restrictTo({"map", "map_color_space", "color", "color_space", "intensity", "rotation", "samples"},
+                          "an environment light");
         const std::string path = params.getString("map");
         lg::RgbImage image;
-        if (!path.empty()) image = lg::readRgbImage(path);
+        if (!path.empty()) {
+            image = lg::readRgbImage(path);
+            const std::string given = params.getString("map_color_space");
+            const std::string mapSpace = given.empty() ? color.imageSpace(path, image.colorSpace)
+                                                       : color.resolve(given, "parameter 'map_color_space'");
+            if (mapSpace != color.workingSpace()) {
+                color.toWorking(mapSpace, image.rgb.data(), image.rgb.size() / 3);
+                for (float& v : image.rgb)  // out of gamut, or not finite after a faulty transform
+                    v = std::isfinite(v) ? std::max(v, 0.0f) : 0.0f;
+            }
+            context.log(lg::LogLevel::Info, "environment map '" + path + "': read as '" + mapSpace + "'" +
+                                                (given.empty() ? " (OpenImageIO: '" + image.colorSpace + "')" : "") +
+                                                ", rendered in '" + color.workingSpace() + "'");
+        } else if (!params.getString("map_color_space").empty()) {
+            lg::fail(Status::InvalidArgument, "parameter 'map_color_space' is set but the light has no 'map'");
+        }
         return std::make_shared<lg::EnvironmentLight>(image.width, image.height, std::move(image.rgb), tint,
                                                       lg::rotationEuler(params.getFloat3("rotation")),
                                                       int(params.getInt("samples")));
     }
     lg::fail(Status::InvalidArgument, "unknown light type '" + type +
                                           "'; expected distant, point or environment");
+}
+
+// The shading's colours from its 'color_space' into the working space; its coefficients
+// (absorption, scattering) are the working space's channels already.
+void convertShadingColours(const lg::Context& context, const lg::ColorConfig& color, const lg::ParamReader& params,
+                           lg::Shading& shading) {
+    const std::string space = color.resolve(params.getString("color_space"), "parameter 'color_space' (shading)");
+    if (space == color.workingSpace()) return;
+    shading.volumeColor = colourInWorkingSpace(context, color, space, shading.volumeColor, "'volume_color'", 1.0f);
+    shading.scatterTint = colourInWorkingSpace(context, color, space, shading.scatterTint, "'scatter_tint'", HUGE_VALF);
+    std::vector<lg::ColorRamp::Entry> ramp = shading.emissionRamp.entries();
+    for (auto& entry : ramp)
+        entry.color = colourInWorkingSpace(context, color, space, entry.color, "an 'emission_ramp' colour", HUGE_VALF);
+    shading.emissionRamp = lg::ColorRamp(std::move(ramp));
+    shading.finalize();
 }
 
 }  // namespace
@@ -247,8 +304,10 @@ lg_status lg_light_create(lg_context* context, const char* type, const lg_params
         require(type, "type");
         require(out, "out");
         const lg::ParamReader reader(dictOf(params), LG_SCOPE_LIGHT);
+        const auto color = context->color();
         auto handle = std::make_unique<lg_light>();
-        handle->light = makeLight(type, reader);
+        handle->light = makeLight(context->context, *color, type, reader);
+        handle->workingSpace = color->workingSpace();
         *out = handle.release();
     });
 }
@@ -268,9 +327,16 @@ lg_status lg_scene_create(lg_context* context, lg_volume* volume, lg_light* cons
         auto scene = std::make_shared<lg::Scene>();
         scene->volume = volume->volume;
         scene->shading = lg::Shading::fromParams(reader);
+        const auto color = context->color();
+        convertShadingColours(context->context, *color, reader, scene->shading);
+        scene->workingSpace = color->workingSpace();
         scene->lightCaches = std::make_shared<lg::LightCacheStore>();
         for (size_t i = 0; i < light_count; ++i) {
             if (!lights[i]) lg::fail(Status::InvalidArgument, "lights[" + std::to_string(i) + "] is NULL");
+            if (lights[i]->workingSpace != scene->workingSpace)
+                lg::fail(Status::InvalidArgument, "lights[" + std::to_string(i) + "] was made in working space '" +
+                                                      lights[i]->workingSpace + "', the scene is in '" +
+                                                      scene->workingSpace + "' (the context's colour config changed)");
             if (!lights[i]->light->isBlack()) scene->lights.push_back(lights[i]->light);
         }
         auto handle = std::make_unique<lg_scene>();

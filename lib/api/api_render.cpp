@@ -137,20 +137,25 @@ lg_status lg_image_write(lg_context* context, const char* path, int32_t width, i
             }
             layers.push_back(layer);
         }
+        const auto color = context->color();
         if (ext == "exr") {
             lg::ExrOptions options;
             options.half = reader.getInt("half") != 0;
             options.compression = reader.getString("compression");
+            options.color = color.get();
+            const std::string output = reader.getString("output_color_space");
+            if (!output.empty()) options.outputSpace = color->resolve(output, "parameter 'output_color_space'");
             lg::writeExr(path, width, height, layers, options);
             return;
         }
         if (!targets.wants(lg::Aov::Beauty))
             lg::fail(Status::InvalidArgument, std::string("a preview ('") + path + "') needs the beauty AOV");
-        lg::PreviewOptions options;
+        lg::DisplayOptions options;
         options.display = reader.getString("display");
         options.view = reader.getString("view");
+        options.look = reader.getString("look");
         options.exposure = float(reader.getFloat("exposure"));
-        lg::writePreview(path, width, height, layers.front(), options);
+        lg::writePreview(path, width, height, layers.front(), *color, options);
     });
 }
 

@@ -4,7 +4,9 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "lightgraph.h"
 
@@ -12,6 +14,7 @@
 #include "core/error.h"
 #include "core/params.h"
 #include "graph/graph.h"
+#include "image/color.h"
 #include "msg/msg.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
@@ -26,6 +29,25 @@ struct lg_refcounted {
 
 struct lg_context : lg_refcounted {
     lg::Context context;
+
+    // The colour config objects are made under: loaded on first use ($OCIO, else the built-in
+    // one) or set by lg_context_set_color_config. Configs it replaces stay alive with the
+    // context, so that names the API handed out of them stay valid.
+    std::shared_ptr<const lg::ColorConfig> color() {
+        std::lock_guard<std::mutex> lock(colorMutex_);
+        if (!color_) color_ = lg::ColorConfig::load("");
+        return color_;
+    }
+    void setColor(std::shared_ptr<const lg::ColorConfig> config) {
+        std::lock_guard<std::mutex> lock(colorMutex_);
+        if (color_) retiredColors_.push_back(color_);
+        color_ = std::move(config);
+    }
+
+private:
+    std::mutex colorMutex_;
+    std::shared_ptr<const lg::ColorConfig> color_;
+    std::vector<std::shared_ptr<const lg::ColorConfig>> retiredColors_;
 };
 struct lg_params {
     lg::ParamDict dict;
@@ -35,6 +57,7 @@ struct lg_volume : lg_refcounted {
 };
 struct lg_light : lg_refcounted {
     std::shared_ptr<const lg::Light> light;
+    std::string workingSpace;  // the space its colours were converted into
 };
 struct lg_scene : lg_refcounted {
     std::shared_ptr<const lg::Scene> scene;

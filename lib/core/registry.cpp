@@ -57,6 +57,9 @@ std::vector<ParamSpec> buildRegistry() {
                     "Absorption coefficient per world length per unit density (RGB)."),
         float3Param("shading", "scattering", {1.5, 1.5, 1.5}, 0, kBig,
                     "Scattering coefficient per world length per unit density (RGB)."),
+        stringParam("shading", "color_space", "",
+                    "OpenColorIO colour space of volume_color, scatter_tint and the emission ramp's colours "
+                    "('' for the working space); absorption and scattering are per working-space channel."),
         float3Param("shading", "volume_color", {1, 1, 1}, 0, 1,
                     "Tint of scattered light: the single-scattering albedo is "
                     "volume_color * scattering / (scattering + absorption)."),
@@ -179,10 +182,15 @@ std::vector<ParamSpec> buildRegistry() {
         float3Param("light", "direction", {0, -1, 0}, -kBig, kBig,
                     "distant: the direction in which light travels (normalised; not zero)."),
         float3Param("light", "position", {0, 0, 0}, -kBig, kBig, "point: position in world space."),
-        float3Param("light", "color", {1, 1, 1}, 0, kBig, "Colour of the light (linear RGB)."),
+        float3Param("light", "color", {1, 1, 1}, 0, kBig, "Colour of the light, in 'color_space'."),
+        stringParam("light", "color_space", "",
+                    "OpenColorIO colour space of 'color' ('' for the working space, the config's scene_linear)."),
         floatParam("light", "intensity", 1.0, 0, 1e30, false,
                    "distant: irradiance; point: radiant intensity (W/sr); environment: radiance "
                    "scale of the map."),
+        stringParam("light", "map_color_space", "",
+                    "environment: OpenColorIO colour space of the map ('' for the file's: what OpenImageIO "
+                    "reads from it, e.g. sRGB for 8-bit PNG, else the config's file rules)."),
         stringParam("light", "map", "",
                     "environment: lat-long radiance map read by OpenImageIO (EXR, HDR, ...); "
                     "'' for a constant colour."),
@@ -243,6 +251,10 @@ std::vector<ParamSpec> buildRegistry() {
         stringParam("image", "display", "",
                     "Previews: OpenColorIO display ('' for the config's default)."),
         stringParam("image", "view", "", "Previews: OpenColorIO view ('' for the default)."),
+        stringParam("image", "look", "", "Previews: OpenColorIO look applied before the view ('' for none)."),
+        stringParam("image", "output_color_space", "",
+                    "EXR: OpenColorIO colour space the layers are written in ('' for the working space); "
+                    "the file names its space and, where known, its primaries."),
         floatParam("image", "exposure", 0.0, -64, 64, false, "Previews: exposure in stops."),
         stringParam("image", "aov_naming", "default",
                     "EXR layer names: 'default' (single, multiple, emission) or 'legacy' "

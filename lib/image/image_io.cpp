@@ -1,70 +1,24 @@
 #include "image/image_io.h"
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
-#include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include "core/error.h"
 
-namespace OCIO = OCIO_NAMESPACE;
-
 namespace lg {
 
-const char* builtinOcioConfig() {
-    // Scene-linear Rec.709 in, sRGB display out. OCIO 2.1 has no built-in configs, so we ship
-    // this one; it mirrors the "Standard" view of common configs (the sRGB curve, clipped).
-    return R"(ocio_profile_version: 2
-name: lightgraph-builtin
-description: LightGraph built-in config - linear Rec.709 (sRGB primaries) scene, sRGB display.
-search_path: ""
-roles:
-  default: Linear Rec.709
-  reference: Linear Rec.709
-  scene_linear: Linear Rec.709
-  rendering: Linear Rec.709
-  data: Raw
-  color_picking: sRGB
-  color_timing: sRGB
-  compositing_log: sRGB
-  texture_paint: sRGB
-  matte_paint: sRGB
-file_rules:
-  - !<Rule> {name: Default, colorspace: default}
-displays:
-  sRGB:
-    - !<View> {name: Standard, colorspace: sRGB}
-    - !<View> {name: Raw, colorspace: Raw}
-active_displays: [sRGB]
-active_views: [Standard, Raw]
-colorspaces:
-  - !<ColorSpace>
-    name: Linear Rec.709
-    family: Linear
-    encoding: scene-linear
-    bitdepth: 32f
-    description: Scene-linear light with Rec.709 / sRGB primaries.
-  - !<ColorSpace>
-    name: sRGB
-    family: Display
-    encoding: sdr-video
-    bitdepth: 32f
-    description: The sRGB display encoding (IEC 61966-2-1 piecewise curve).
-    from_scene_reference: !<ExponentWithLinearTransform> {gamma: 2.4, offset: 0.055, direction: inverse}
-  - !<ColorSpace>
-    name: Raw
-    family: Data
-    isdata: true
-    bitdepth: 32f
-    description: Values passed through untouched.
-)";
-}
+namespace {
+// The EXR header attribute that names the file's colour space (OpenColorIO's name for it).
+constexpr const char* kColorSpaceAttribute = "colorSpace";
+}  // namespace
 
 namespace {
 
@@ -74,6 +28,26 @@ void checkLayer(const ImageLayer& layer, int width, int height) {
     if (layer.pixelStride < channels || layer.rowStride < layer.pixelStride * (width - 1) + channels)
         fail(Status::InvalidArgument, "image layer '" + layer.name + "' has strides too small for " +
                                           std::to_string(width) + "x" + std::to_string(height));
+}
+
+// Converts every R, G, B triple of the interleaved pixels (channels `names`) out of the working
+// space into `space`: "R", "G", "B" or "<layer>.R", ... in that order.
+void convertLayers(std::vector<float>& pixels, const std::vector<std::string>& names, const ColorConfig& color,
+                   const std::string& space) {
+    const size_t stride = names.size(), pixelCount = pixels.size() / stride;
+    std::vector<float> rgb(pixelCount * 3);
+    for (size_t c = 0; c + 2 < stride; ++c) {
+        const std::string& name = names[c];
+        if (name.size() < 1 || name.back() != 'R' || names[c + 1] != name.substr(0, name.size() - 1) + "G" ||
+            names[c + 2] != name.substr(0, name.size() - 1) + "B")
+            continue;
+        for (size_t p = 0; p < pixelCount; ++p)
+            for (int k = 0; k < 3; ++k) rgb[3 * p + size_t(k)] = pixels[p * stride + c + size_t(k)];
+        color.fromWorking(space, rgb.data(), pixelCount);
+        for (size_t p = 0; p < pixelCount; ++p)
+            for (int k = 0; k < 3; ++k) pixels[p * stride + c + size_t(k)] = rgb[3 * p + size_t(k)];
+        c += 2;
+    }
 }
 
 }  // namespace
@@ -98,6 +72,14 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
         if (names[i] == "A") spec.alpha_channel = int(i);
     spec.attribute("compression", options.compression);
     spec.attribute("Software", "LightGraph");
+    if (options.color) {
+        const std::string space = options.outputSpace.empty() ? options.color->workingSpace() : options.outputSpace;
+        spec.attribute("oiio:ColorSpace", space);
+        spec.attribute(kColorSpaceAttribute, space);  // OpenEXR keeps no oiio: attribute in the file
+        std::array<float, 8> xy;
+        if (options.color->chromaticities(space, xy))
+            spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), xy.data());
+    }
 
     // Interleave every layer into one scanline buffer.
     std::vector<float> pixels(size_t(width) * height * names.size());
@@ -112,6 +94,7 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
             }
         channel0 += n;
     }
+    if (options.color && !options.outputSpace.empty()) convertLayers(pixels, names, *options.color, options.outputSpace);
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(Status::Io, "cannot create an EXR writer for '" + path + "': " + OIIO::geterror());
     if (!out->open(path, spec)) fail(Status::Io, "cannot write '" + path + "': " + out->geterror());
@@ -140,55 +123,25 @@ void checkImagePath(const std::string& path) {
         fail(Status::Io, "cannot write '" + path + "': directory '" + directory.string() + "' is not writable");
 }
 
-namespace {
-
-OCIO::ConstConfigRcPtr loadOcioConfig() {
-    const char* env = std::getenv("OCIO");
-    if (env && *env) return OCIO::Config::CreateFromFile(env);
-    std::istringstream text(builtinOcioConfig());
-    return OCIO::Config::CreateFromStream(text);
-}
-
-}  // namespace
-
-void writePreview(const std::string& path, int width, int height, const ImageLayer& beauty,
-                  const PreviewOptions& options) {
+void writePreview(const std::string& path, int width, int height, const ImageLayer& beauty, const ColorConfig& color,
+                  const DisplayOptions& options) {
     checkLayer(beauty, width, height);
     std::vector<float> rgb(size_t(width) * height * 3);
-    const float gain = std::exp2(options.exposure);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const float* src = beauty.data + y * beauty.rowStride + x * beauty.pixelStride;
             float* dst = &rgb[(size_t(y) * width + x) * 3];
-            for (int c = 0; c < 3; ++c) dst[c] = src[c] * gain;  // premultiplied: over black
+            for (int c = 0; c < 3; ++c) dst[c] = src[c];  // premultiplied: over black
         }
-    try {
-        OCIO::ConstConfigRcPtr config = loadOcioConfig();
-        const std::string display = options.display.empty() ? config->getDefaultDisplay() : options.display;
-        bool displayFound = false;
-        for (int i = 0; i < config->getNumDisplays(); ++i)
-            displayFound |= display == config->getDisplay(i);
-        if (!displayFound)
-            fail(Status::InvalidArgument, "OpenColorIO display '" + display + "' is not in the config");
-        const std::string view = options.view.empty() ? config->getDefaultView(display.c_str()) : options.view;
-        bool viewFound = false;
-        for (int i = 0; i < config->getNumViews(display.c_str()); ++i)
-            viewFound |= view == config->getView(display.c_str(), i);
-        if (!viewFound)
-            fail(Status::InvalidArgument, "OpenColorIO view '" + view + "' is not a view of display '" +
-                                              display + "'");
-        OCIO::ConstProcessorRcPtr processor = config->getProcessor(
-            OCIO::ROLE_SCENE_LINEAR, display.c_str(), view.c_str(), OCIO::TRANSFORM_DIR_FORWARD);
-        OCIO::PackedImageDesc desc(rgb.data(), width, height, 3);
-        processor->getDefaultCPUProcessor()->apply(desc);
-    } catch (const OCIO::Exception& e) {
-        fail(Status::InvalidArgument, std::string("OpenColorIO: ") + e.what());
-    }
+    const std::string display = color.toDisplay(options, rgb.data(), size_t(width) * height);
     for (float& v : rgb) v = std::clamp(v, 0.0f, 1.0f);
     auto out = OIIO::ImageOutput::create(path);
     if (!out) fail(Status::Io, "no image writer for '" + path + "': " + OIIO::geterror());
     OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
+    // PNG's sRGB chunk for sRGB displays; other displays' encodings have no tag OIIO writes.
+    std::string lowerDisplay = display;
+    for (char& c : lowerDisplay) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (lowerDisplay.find("srgb") != std::string::npos) spec.attribute("oiio:ColorSpace", "sRGB");
     if (!out->open(path, spec)) fail(Status::Io, "cannot write '" + path + "': " + out->geterror());
     if (!out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()))
         fail(Status::Io, "writing '" + path + "' failed: " + out->geterror());
@@ -225,6 +178,8 @@ RgbImage readRgbImage(const std::string& path) {
     RgbImage image;
     image.width = spec.width;
     image.height = spec.height;
+    image.colorSpace = spec.get_string_attribute(kColorSpaceAttribute);
+    if (image.colorSpace.empty()) image.colorSpace = spec.get_string_attribute("oiio:ColorSpace");
     image.rgb.resize(size_t(spec.width) * spec.height * 3);
     for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)
         for (int c = 0; c < 3; ++c) {

@@ -1,9 +1,11 @@
-// Image files through OpenImageIO: multi-layer EXR output, colour-managed previews through
-// OpenColorIO, and RGB input (environment maps). Depends on core only.
+// Image files through OpenImageIO: multi-layer EXR output tagged with its colour space,
+// colour-managed previews (image/color.h), and RGB input (environment maps). Depends on core only.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "image/color.h"
 
 namespace lg {
 
@@ -18,6 +20,12 @@ struct ImageLayer {
 struct ExrOptions {
     bool half = false;
     std::string compression = "zip";
+    // The layers' values are in `color`'s working space; they are written in `outputSpace` (a
+    // resolved name; "" keeps the working space): the R, G, B channels of every layer are
+    // converted, alpha is not. The file says which space it is in (oiio:ColorSpace) and, where
+    // the space's primaries are known, its chromaticities.
+    const ColorConfig* color = nullptr;
+    std::string outputSpace;
 };
 
 // Throws InvalidArgument unless an image writer exists for the path's extension, Io unless
@@ -28,25 +36,18 @@ void checkImagePath(const std::string& path);
 void writeExr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
               const ExrOptions& options);
 
-struct PreviewOptions {
-    std::string display, view;  // "" for the config's defaults
-    float exposure = 0;         // stops
-};
-
-// Writes the RGB of `beauty` through the display/view transform of $OCIO or the built-in
-// config, as 8-bit (or the format's native) values. Throws Io / InvalidArgument.
-void writePreview(const std::string& path, int width, int height, const ImageLayer& beauty,
-                  const PreviewOptions& options);
+// Writes the RGB of `beauty` (working-space values of `color`) through its display/view
+// transform, as 8-bit values. Throws Io / InvalidArgument.
+void writePreview(const std::string& path, int width, int height, const ImageLayer& beauty, const ColorConfig& color,
+                  const DisplayOptions& options);
 
 struct RgbImage {
     int width = 0, height = 0;
-    std::vector<float> rgb;  // row-major, row 0 at the top
+    std::vector<float> rgb;    // row-major, row 0 at the top; the file's values, unconverted
+    std::string colorSpace;    // what OpenImageIO read as the file's colour space ("" if nothing)
 };
 
-// Reads an image as linear float RGB (grey images are replicated). Throws Io / Format.
+// Reads an image as float RGB (grey images are replicated). Throws Io / Format.
 RgbImage readRgbImage(const std::string& path);
-
-// The built-in OpenColorIO config (text), used when $OCIO is unset.
-const char* builtinOcioConfig();
 
 }  // namespace lg

@@ -39,6 +39,7 @@ constexpr const char* kGridName = "ms";
 constexpr const char* kFluxGridName = "ms_flux";  // MsgGrid::flux, with an anisotropic phase
 constexpr const char* kFormatKey = "lightgraph_msg_format";
 constexpr int kFormatVersion = 1;
+constexpr const char* kUnrecordedWorkingSpace = "Linear Rec.709";  // the built-in config's
 
 openvdb::Vec3d vdbBounds(Vec3 v) { return {v.x, v.y, v.z}; }
 
@@ -52,6 +53,7 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
     grid->insertMeta("lightgraph_version", openvdb::StringMetadata(lg_version_string()));
     grid->insertMeta("lightgraph_parameters", openvdb::StringMetadata(msg.parameters));
     grid->insertMeta("lightgraph_volume", openvdb::StringMetadata(msg.scene().volume->description()));
+    grid->insertMeta("lightgraph_working_space", openvdb::StringMetadata(msg.scene().workingSpace));
     grid->insertMeta("lightgraph_bounds_min", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMin())));
     grid->insertMeta("lightgraph_bounds_max", openvdb::Vec3DMetadata(vdbBounds(msg.scene().volume->boundsMax())));
     grid->insertMeta("lightgraph_kernel_radius", openvdb::DoubleMetadata(msg.kernelRadius));
@@ -132,6 +134,13 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     if (!lo || !hi || (lo->value() - vdbBounds(volume.boundsMin())).length() > tolerance ||
         (hi->value() - vdbBounds(volume.boundsMax())).length() > tolerance)
         fail(Status::InvalidArgument, "'" + path + "' was baked for a volume with other bounds than the scene's");
+    // Files from before colour management were all in linear Rec.709, the built-in working space.
+    const auto space = grid->getMetadata<openvdb::StringMetadata>("lightgraph_working_space");
+    const std::string fileSpace = space ? space->value() : std::string(kUnrecordedWorkingSpace);
+    if (fileSpace != scene->workingSpace)
+        fail(Status::InvalidArgument, "'" + path + "' holds light in working space '" + fileSpace +
+                                          (space ? "'" : "' (it records none: written before colour management)") +
+                                          ", the scene renders in '" + scene->workingSpace + "'");
     for (auto it = grid->cbeginValueOn(); it; ++it) {
         const openvdb::Vec3s v = *it;
         if (!std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z()))

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "scene/lights.h"
@@ -20,6 +21,9 @@ struct Scene {
     // What shadow rays would find, built on first use by the renders of this scene (never null
     // for scenes made by lg_scene_create).
     std::shared_ptr<LightCacheStore> lightCaches;
+    // The colour space its colours are in and its renders come out in (the colour config's
+    // scene_linear role when it was made).
+    std::string workingSpace;
     // Emission is modelled only when the volume has an emission grid and shading emits.
     bool emits() const { return shading.emits && volume->hasEmission(); }
 };

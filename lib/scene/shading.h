@@ -29,6 +29,7 @@ public:
 
     Rgb evaluate(float t) const;
     bool isBlack() const;
+    const std::vector<Entry>& entries() const { return entries_; }
 
 private:
     std::vector<Entry> entries_;

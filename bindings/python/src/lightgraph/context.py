@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import logging
 import threading
-from typing import Any, Callable, Optional
+from typing import Any, Callable, List, Optional
 
 from ._ffi import ffi, lib
 from ._handle import Handle
@@ -68,6 +68,9 @@ class Context(Handle):
         log: called as log(level, message) with `logging` levels; default: the `lightgraph` logger.
         log_level: the minimum level passed on (a `logging` level).
         memory_limit: bytes a graph or bake may plan to keep (0 = no limit).
+        color_config: path of the OpenColorIO config colours are managed by (None: $OCIO, else
+            the built-in one). Lights and scenes made afterwards convert their colours into its
+            working space (the scene_linear role); see `set_color_config`.
     """
 
     _default: Optional["Context"] = None
@@ -75,7 +78,7 @@ class Context(Handle):
 
     def __init__(self, threads: int = 0, progress: Optional[ProgressCallback] = None,
                  log: Optional[LogCallback] = None, log_level: int = logging.WARNING,
-                 memory_limit: int = 0):
+                 memory_limit: int = 0, color_config: Optional[str] = None):
         out = ffi.new("lg_context**")
         check(lib.lg_context_create(out))
         super().__init__(out[0], lib.lg_context_release)
@@ -86,6 +89,8 @@ class Context(Handle):
         self.set_progress(progress)
         if memory_limit:
             self.memory_limit = memory_limit
+        if color_config is not None:
+            self.set_color_config(color_config)
 
     @staticmethod
     def _to_logger(level: int, message: str) -> None:
@@ -116,6 +121,43 @@ class Context(Handle):
     def memory_limit(self, value: int) -> None:
         check(lib.lg_context_set_memory_limit(self.cdata, value))
         self._memory_limit = value
+
+    def set_color_config(self, path: Optional[str]) -> None:
+        """Loads the OpenColorIO config at `path` (None or "": $OCIO, else the built-in one).
+        Objects made afterwards convert their colours into its working space; objects made
+        before keep theirs, and a scene refuses lights of another working space."""
+        self.call(lib.lg_context_set_color_config, self.cdata, str(path or "").encode())
+
+    @property
+    def color_config(self) -> str:
+        """Where the colour config came from: its path, or "built-in"."""
+        source = ffi.new("const char**")
+        self.call(lib.lg_context_color_config, self.cdata, source, ffi.NULL)
+        return ffi.string(source[0]).decode()
+
+    @property
+    def working_space(self) -> str:
+        """The colour space renders happen in: the config's scene_linear role (e.g. "ACEScg")."""
+        space = ffi.new("const char**")
+        self.call(lib.lg_context_color_config, self.cdata, ffi.NULL, space)
+        return ffi.string(space[0]).decode()
+
+    def color_names(self, kind: str, display: Optional[str] = None) -> List[str]:
+        """The config's names of one kind: "spaces", "displays", "views" (of `display`, default
+        the config's default display) or "looks", in the config's order."""
+        kinds = {"spaces": lib.LG_COLOR_SPACES, "displays": lib.LG_COLOR_DISPLAYS,
+                 "views": lib.LG_COLOR_VIEWS, "looks": lib.LG_COLOR_LOOKS}
+        if kind not in kinds:
+            raise ValueError(f"kind is {kind!r}; expected one of {', '.join(kinds)}")
+        which = ffi.NULL if display is None else display.encode()
+        count = ffi.new("size_t*")
+        self.call(lib.lg_color_name_count, self.cdata, kinds[kind], which, count)
+        name = ffi.new("const char**")
+        names = []
+        for index in range(count[0]):
+            self.call(lib.lg_color_name, self.cdata, kinds[kind], which, index, name)
+            names.append(ffi.string(name[0]).decode())
+        return names
 
     def set_progress(self, progress: Optional[ProgressCallback]) -> None:
         """Sets (or clears, with None) the progress callback. Not while a call runs."""

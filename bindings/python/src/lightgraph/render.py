@@ -87,8 +87,10 @@ def check_image_path(path: PathLike, *, context: Optional[Context] = None) -> No
 
 def write_image(path: PathLike, images: Mapping[str, np.ndarray], *, context: Optional[Context] = None,
                 **params: Any) -> None:
-    """Writes whole-frame AOVs: .exr with every AOV as a layer; .png/.jpg the beauty AOV through
-    OpenColorIO. Parameters of scope "image" (half, compression, display, view, exposure)."""
+    """Writes whole-frame AOVs: .exr with every AOV as a layer, tagged with its colour space
+    (output_color_space, default the working space); .png/.jpg the beauty AOV through the
+    context's OpenColorIO config. Parameters of scope "image" (half, compression,
+    output_color_space, display, view, look, exposure)."""
     if not images:
         raise InvalidArgumentError("write_image needs at least one AOV")
     first = next(iter(images.values()))
