@@ -48,7 +48,7 @@ extern "C" {
  * ========================================================================================== */
 
 #define LG_VERSION_MAJOR 0
-#define LG_VERSION_MINOR 2
+#define LG_VERSION_MINOR 3
 #define LG_VERSION_PATCH 0
 /* Encoded as MAJOR*10000 + MINOR*100 + PATCH. */
 #define LG_VERSION_NUMBER (LG_VERSION_MAJOR * 10000 + LG_VERSION_MINOR * 100 + LG_VERSION_PATCH)
@@ -522,7 +522,8 @@ LG_API lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path);
 /* Reads an MSG written by lg_msg_write for `scene` (a scene over the same volume).
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_FORMAT (not VDB, corrupt, wrong grid type, no
  *   LightGraph metadata); LG_ERROR_NOT_FOUND (no "ms" grid); LG_ERROR_INVALID_ARGUMENT (baked for
- *   a volume with other bounds). */
+ *   a volume with other bounds, or in another working space than the scene's: the file records
+ *   it, see lg_context_set_color_config). */
 LG_API lg_status lg_msg_read(lg_context* context, const lg_scene* scene, const char* path, lg_msg** out);
 
 /* ============================================================================================
@@ -576,11 +577,15 @@ LG_API lg_status lg_render_tile(lg_context* context, const lg_scene* scene,
 /* Writes whole-image AOV buffers to `path`; the format follows the extension.
  *  - .exr: every buffer as a named layer (beauty as R,G,B,A; others as <name>.R/G/B), float or
  *    half (parameter "half"), ZIP compression (parameter "compression").
- *  - .png/.jpg/.tif ...: the beauty buffer only, through an OpenColorIO display/view transform
- *    (config from $OCIO if set, else the library's built-in config; parameters "display",
- *    "view", "exposure"), composited over black.
+ *    The file names its colour space (attribute "colorSpace") and, where its primaries are
+ *    known, its "chromaticities": the context's working space, or "output_color_space", into
+ *    which every layer's R, G, B (not alpha) is then converted.
+ *  - .png/.jpg/.tif ...: the beauty buffer only, through the context's OpenColorIO config
+ *    (lg_context_set_color_config): "exposure" (stops), then "look" and the "display"/"view"
+ *    transform ("" for the config's defaults), composited over black.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (bad sizes or buffers, no beauty for a preview,
- *   unknown display/view); LG_ERROR_IO (cannot write). Since 0.1. */
+ *   unknown display/view/look/colour space, the message listing the valid ones); LG_ERROR_IO
+ *   (cannot write). Since 0.1. */
 LG_API lg_status lg_image_write(lg_context* context, const char* path, int32_t width,
                                 int32_t height, const lg_aov_buffer* buffers, size_t buffer_count,
                                 const lg_params* params);

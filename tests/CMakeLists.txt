@@ -13,6 +13,8 @@ set_tests_properties(make_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_dir LABELS 
 set_tests_properties(write_vdb_fixtures PROPERTIES FIXTURES_SETUP vdb_fixtures FIXTURES_REQUIRED vdb_dir LABELS "c")
 
 set(LG_VENV_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python")
+# The ACES CG config, written into the build tree by the aces_config fixture (tests/color).
+set(LG_ACES_CONFIG "${CMAKE_CURRENT_BINARY_DIR}/color/aces_cg.ocio")
 add_subdirectory(c)
 add_subdirectory(internal)
 add_subdirectory(bindings)
@@ -31,8 +33,8 @@ set_tests_properties(abi_check PROPERTIES LABELS "abi" TIMEOUT 300)
 
 # The command line, driven from pytest in the project's venv (scripts/install-deps.sh makes it).
 add_test(NAME test_cli COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_REQUIRED python_binding
-  ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA}")
+set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_REQUIRED "python_binding;aces_config"
+  ENVIRONMENT "LIGHTGRAPH_CLI=$<TARGET_FILE:lightgraph_cli>;LG_TEST_DATA=${LG_TEST_DATA};LG_ACES_CONFIG=${LG_ACES_CONFIG};OCIO=")
 
 # The Blender add-on, headless (PyPI bpy), against Cycles on the CPU.
 add_test(NAME test_blender_addon

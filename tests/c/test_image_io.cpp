@@ -76,6 +76,41 @@ void exrRoundTrip(void**) {
         }
 }
 
+// Under the built-in config the EXR names its space and Rec.709's primaries with D65 white; an
+// output space converts every RGB layer (here sRGB-encoded, exact by the sRGB formula), never alpha.
+void exrNamesItsColourSpace(void**) {
+    Images img;
+    auto buffers = img.buffers();
+    const std::string path = tmpPath("tagged.exr");
+    LG_CHECK(lg_image_write(ctx, path.c_str(), img.w, img.h, buffers.data(), buffers.size(), nullptr));
+    OIIO::ImageSpec spec;
+    readAll(path, spec);
+    assert_string_equal(spec.get_string_attribute("colorSpace").c_str(), "Linear Rec.709");
+    const OIIO::ParamValue* xy = spec.find_attribute("chromaticities");
+    assert_non_null(xy);
+    const float expected[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    for (int i = 0; i < 8; ++i) assert_true(static_cast<const float*>(xy->data())[i] == expected[i]);
+
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_string(p, "output_color_space", "srgb_tx"));  // an alias of the built-in sRGB
+    LG_CHECK(lg_image_write(ctx, path.c_str(), img.w, img.h, buffers.data(), buffers.size(), p));
+    const std::vector<float> px = readAll(path, spec);
+    assert_string_equal(spec.get_string_attribute("colorSpace").c_str(), "sRGB");
+    const auto encode = [](double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055; };
+    for (size_t i = 0; i < size_t(img.w) * img.h; ++i) {
+        const float* q = &px[i * spec.nchannels];
+        for (int c = 0; c < 3; ++c)
+            if (std::fabs(q[channelIndex(spec, std::string(1, "RGB"[c]))] - encode(img.beauty[i * 4 + c])) > 2e-4)
+                fail_msg("pixel %zu channel %d: %g, expected %g", i, c, q[c], encode(img.beauty[i * 4 + c]));
+        assert_true(q[channelIndex(spec, "A")] == img.beauty[i * 4 + 3]);
+        assert_true(std::fabs(q[channelIndex(spec, "emission.G")] - encode(img.emission[i * 3 + 1])) <= 2e-4 * 10);
+    }
+    LG_CHECK(lg_params_set_string(p, "output_color_space", "ACES2065-1"));
+    LG_EXPECT_ERROR(lg_image_write(ctx, path.c_str(), img.w, img.h, buffers.data(), buffers.size(), p),
+                    LG_ERROR_INVALID_ARGUMENT, "not a colour space of the OpenColorIO config");
+    lg_params_destroy(p);
+}
+
 void exrHalfAndLegacyNames(void**) {
     Images img;
     auto buffers = img.buffers();
@@ -175,6 +210,7 @@ int main() {
         cmocka_unit_test(exrRoundTrip),
         cmocka_unit_test(exrHalfAndLegacyNames),
         cmocka_unit_test(previewIsColourManaged),
+        cmocka_unit_test(exrNamesItsColourSpace),
         cmocka_unit_test(writeErrors),
         cmocka_unit_test(checkPathBeforeWriting),
     };

@@ -244,6 +244,58 @@ def test_info_lists_grids():
     assert run("info", "/nonexistent.vdb").returncode == 1
 
 
+ACES = pathlib.Path(os.environ.get("LG_ACES_CONFIG", "/nonexistent"))
+needs_aces = pytest.mark.skipif(not ACES.is_file(), reason="LG_ACES_CONFIG is not a written ACES config")
+
+
+def test_info_ocio_lists_the_builtin_config():
+    result = run("info", "--ocio")
+    assert result.returncode == 0, result.stderr
+    assert "built-in" in result.stdout and "working space (scene_linear): Linear Rec.709" in result.stdout
+    assert "  sRGB\n    Standard\n    Raw" in result.stdout
+    assert run("info").returncode == 2  # neither a file nor --ocio
+    missing = run("info", "--ocio", "--color-config", "/nonexistent.ocio")
+    assert missing.returncode == 1 and "cannot open" in missing.stderr
+
+
+@needs_aces
+def test_info_ocio_lists_the_aces_config():
+    result = run("info", "--ocio", "--color-config", ACES)
+    assert result.returncode == 0, result.stderr
+    assert "working space (scene_linear): ACEScg" in result.stdout
+    assert "  sRGB - Display\n    ACES 1.0 - SDR Video" in result.stdout
+    assert "ACES 1.3 Reference Gamut Compression" in result.stdout
+    assert result.stderr == ""  # the written config loads without OpenColorIO warnings
+
+
+@needs_aces
+def test_render_in_acescg_from_the_scene_or_the_command_line(tmp_path):
+    """A scene naming the ACES config renders in ACEScg (its EXR says so) and its preview takes
+    the display, view and look from the command line; the flag --color-config does the same for
+    a scene that names none, and a bad view is an input error listing the valid ones."""
+    lights = [{"type": "distant", "direction": [0.5, -1, -0.3], "intensity": 3.0,
+               "color": [1.0, 0.6, 0.3], "color_space": "lin_srgb"}]
+    scene = dict(SMALL_CLOUD, lights=lights, multiple_scattering={"enabled": False})
+    in_file = write_scene(tmp_path, dict(scene, color_config=str(ACES)), "aces.json")
+    result = run("render", in_file, "-o", tmp_path / "a.exr", "--preview", tmp_path / "a.png", "-q",
+                 "--display", "Rec.1886 Rec.709 - Display", "--view", "ACES 1.0 - SDR Video",
+                 "--look", "ACES 1.3 Reference Gamut Compression")
+    assert result.returncode == 0, result.stderr
+    with OpenEXR.File(str(tmp_path / "a.exr")) as f:
+        assert f.header()["colorSpace"] == "ACEScg"
+    flagged = run("render", write_scene(tmp_path, scene), "-o", tmp_path / "b.exr", "-q", "--color-config", ACES)
+    assert flagged.returncode == 0, flagged.stderr
+    assert (exr_channels(tmp_path / "a.exr")["RGBA"] == exr_channels(tmp_path / "b.exr")["RGBA"]).all()
+    builtin = run("render", write_scene(tmp_path, dict(scene, lights=[dict(lights[0], color_space="")])),
+                  "-o", tmp_path / "c.exr", "-q")
+    assert builtin.returncode == 0, builtin.stderr
+    assert not (exr_channels(tmp_path / "a.exr")["RGBA"] == exr_channels(tmp_path / "c.exr")["RGBA"]).all()
+    bad = run("render", in_file, "-o", tmp_path / "d.exr", "--preview", tmp_path / "d.png", "-q", "--view", "Filmic")
+    assert bad.returncode == 2 and "ACES 1.0 - SDR Video" in bad.stderr
+    unknown = run("render", write_scene(tmp_path, dict(scene, color_config=3)), "-q")
+    assert unknown.returncode == 2 and "color_config" in unknown.stderr
+
+
 def test_params_lists_the_registry_and_matches_the_docs():
     text = run("params")
     assert text.returncode == 0

@@ -1,6 +1,5 @@
 # Colour management under the ACES CG config: the config is written into the build tree from
 # PyPI's opencolorio in .venv (scripts/write-aces-config.py), so nothing large is committed.
-set(LG_ACES_CONFIG "${CMAKE_CURRENT_BINARY_DIR}/aces_cg.ocio")
 add_test(NAME write_aces_config
   COMMAND ${LG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/write-aces-config.py ${LG_ACES_CONFIG})
 set_tests_properties(write_aces_config PROPERTIES FIXTURES_SETUP aces_config LABELS "color")

@@ -1,5 +1,5 @@
 //! The context: worker threads, log and progress callbacks, cancellation, the memory limit.
-use std::ffi::{c_void, CStr};
+use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
@@ -7,7 +7,35 @@ use std::sync::Mutex;
 
 use lightgraph_sys as sys;
 
-use crate::error::{check, Result};
+use crate::error::{check, Error, Result};
+
+/// What `Context::color_names` lists from the OpenColorIO config.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorNames {
+    /// Colour spaces, for the `color_space` parameters.
+    Spaces,
+    /// Displays, for the image parameter `display`.
+    Displays,
+    /// Views of a display, for `view`.
+    Views,
+    /// Looks, for `look`.
+    Looks,
+}
+
+impl ColorNames {
+    fn code(self) -> i32 {
+        match self {
+            ColorNames::Spaces => sys::LG_COLOR_SPACES as i32,
+            ColorNames::Displays => sys::LG_COLOR_DISPLAYS as i32,
+            ColorNames::Views => sys::LG_COLOR_VIEWS as i32,
+            ColorNames::Looks => sys::LG_COLOR_LOOKS as i32,
+        }
+    }
+}
+
+fn c_string(text: &str, what: &str) -> Result<CString> {
+    CString::new(text).map_err(|_| Error::invalid(format!("{what} contains a NUL byte")))
+}
 
 /// Log levels of the library.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -135,6 +163,40 @@ impl Context {
         let user = &*self.callbacks as *const Callbacks as *mut c_void;
         let fn_ptr: sys::lg_log_fn = if enabled { Some(log_trampoline) } else { None };
         check(unsafe { sys::lg_context_set_log_callback(self.raw, fn_ptr, user, min_level.code()) })
+    }
+
+    /// Loads the OpenColorIO config colours are managed by (`None`: `$OCIO`, else the built-in
+    /// one). Lights and scenes made afterwards convert their colours into its working space
+    /// (the config's `scene_linear` role); a scene refuses lights made under another.
+    pub fn set_color_config(&mut self, path: Option<&str>) -> Result<()> {
+        let path = c_string(path.unwrap_or(""), "the config path")?;
+        check(unsafe { sys::lg_context_set_color_config(self.raw, path.as_ptr()) })
+    }
+
+    /// Where the colour config came from (its path, or "built-in") and its working space.
+    pub fn color_config(&self) -> Result<(String, String)> {
+        let (mut source, mut space) = (ptr::null(), ptr::null());
+        check(unsafe { sys::lg_context_color_config(self.raw, &mut source, &mut space) })?;
+        // SAFETY: both point into the context's config, valid while it lives.
+        let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+        Ok((text(source), text(space)))
+    }
+
+    /// The config's names of one kind, in its order; `display` picks whose views
+    /// `ColorNames::Views` lists (`None`: the default display).
+    pub fn color_names(&self, kind: ColorNames, display: Option<&str>) -> Result<Vec<String>> {
+        let display = display.map(|d| c_string(d, "the display")).transpose()?;
+        let display_ptr = display.as_ref().map_or(ptr::null(), |d| d.as_ptr());
+        let mut count = 0usize;
+        check(unsafe { sys::lg_color_name_count(self.raw, kind.code(), display_ptr, &mut count) })?;
+        (0..count)
+            .map(|index| {
+                let mut name = ptr::null();
+                check(unsafe { sys::lg_color_name(self.raw, kind.code(), display_ptr, index, &mut name) })?;
+                // SAFETY: the name lives as long as the context.
+                Ok(unsafe { CStr::from_ptr(name) }.to_string_lossy().into_owned())
+            })
+            .collect()
     }
 
     pub(crate) fn raw(&self) -> *mut sys::lg_context {

@@ -27,7 +27,7 @@ mod objects;
 mod params;
 mod render;
 
-pub use context::{Context, LogLevel, Progress};
+pub use context::{ColorNames, Context, LogLevel, Progress};
 pub use error::{Error, Result, Status};
 pub use multiple::{Graph, IterationStats, Msg, Quantity};
 pub use objects::{Camera, Light, LightType, Scene, Volume};

@@ -242,3 +242,25 @@ fn clones_share_and_outlive_their_sources() {
     let tiny = Params::new().unwrap().set("iterations", 1).unwrap().set("points", 50).unwrap();
     assert_eq!(Graph::new(&ctx, &scene, Some(&tiny)).unwrap().iterations().unwrap(), 1);
 }
+
+#[test]
+fn colour_config_names_and_refusals() {
+    let mut ctx = Context::new().unwrap();
+    ctx.set_color_config(None).unwrap();
+    let (source, space) = ctx.color_config().unwrap();
+    assert_eq!((source.as_str(), space.as_str()), ("built-in", "Linear Rec.709"));
+    assert_eq!(ctx.color_names(ColorNames::Displays, None).unwrap(), vec!["sRGB"]);
+    assert_eq!(ctx.color_names(ColorNames::Views, Some("sRGB")).unwrap(), vec!["Standard", "Raw"]);
+    assert!(ctx.color_names(ColorNames::Spaces, None).unwrap().contains(&"sRGB".to_string()));
+    let err = ctx.color_names(ColorNames::Views, Some("P3")).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    assert!(err.message().contains("displays are 'sRGB'"), "{}", err.message());
+    let err = ctx.set_color_config(Some("/nonexistent.ocio")).unwrap_err();
+    assert_eq!(err.status(), Status::Io);
+    // A light colour in a space the config lacks is refused, naming the config's spaces.
+    let params = Params::new().unwrap().set("color_space", "ACEScg").unwrap();
+    let err = Light::new(&ctx, LightType::Distant, Some(&params)).unwrap_err();
+    assert!(err.message().contains("its spaces are 'Linear Rec.709', 'sRGB', 'Raw'"), "{}", err.message());
+    let params = params.set("color_space", "lin_srgb").unwrap();
+    Light::new(&ctx, LightType::Distant, Some(&params)).unwrap();
+}
