@@ -264,6 +264,7 @@ json toScene(const Settings& s) {
                     {"emission_temperature_max", parseNumber("-tempColorRamp", s.rampMax)},
                     {"scatter_scale", s.scatterScale},
                     {"scatter_mask_power", s.maskPower},
+                    {"scatter_mask_density", 1 / h},  // its mask is of the per-voxel density
                     {"scatter_tint", tint}};
     // Camera: the original's Euler rotation and turntable, as a pure turntable (SPEC §8 B12).
     const Mat turntable = rotation(1, s.camYRot);
@@ -274,7 +275,8 @@ json toScene(const Settings& s) {
                    {"up", toJson(up)},
                    {"focal_length", s.focal}};
     json render = {{"width", s.width},         {"height", s.height},          {"samples", s.samples},
-                   {"primary_step", s.primaryStep}, {"shadow_step", s.shadowStep}, {"cutoff", s.cutoff}};
+                   {"primary_step", s.primaryStep}, {"shadow_step", s.shadowStep}, {"cutoff", s.cutoff},
+                   {"quadrature", "legacy"}};
     json ms = {{"graph",
                 {{"iterations", s.iterations},
                  {"step", s.shadowStep},

@@ -87,6 +87,9 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("shading", "scatter_mask_power", 1.0, 0, 16, false,
                    "Exponent p of the density mask clamp(density, 0, 1)^p that restores fine detail "
                    "in the coarse multiple-scattering grid; 0 disables the mask."),
+        floatParam("shading", "scatter_mask_density", 1.0, 0, kBig, true,
+                   "Primary density (scaled and clamped, per world length) at which the mask reaches 1: "
+                   "clamp(density / this, 0, 1)^p (legacy mode: 1 per voxel, the original's units)."),
         openFloatParam("shading", "anisotropy", 0.0, -1, 1,
                        "Henyey-Greenstein asymmetry g of the phase function: 0 isotropic, > 0 scatters "
                        "forward (along the light's direction of travel; clouds 0.8-0.9), < 0 backward."),
@@ -241,6 +244,11 @@ std::vector<ParamSpec> buildRegistry() {
                  "Most environment-cache nodes along the density's longest axis."),
         intParam("render", "environment_cache_samples", 64, 1, 65536,
                  "Directions each environment-cache node gathers (importance-sampled by the light)."),
+        stringParam("render", "quadrature", "unbiased",
+                    "unbiased: jittered lattices, Russian roulette, light caches as shadow_cache says; legacy: "
+                    "the original LightGraph's quadrature (steps anchored at each ray's origin, jittered by "
+                    "+-25%, densities below cutoff per voxel skipped, rays ended when |T|^2 < cutoff, shadow rays "
+                    "marched from one step off the point) — biased, for matching its renders."),
         floatParam("render", "cutoff", 0.005, 0, 0.5, false,
                    "Transmittance below which a ray continues only by Russian roulette "
                    "(unbiased early termination); 0 disables termination."),

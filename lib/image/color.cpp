@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -68,6 +69,8 @@ colorspaces:
     bitdepth: 32f
     description: Values passed through untouched.
 )";
+
+constexpr uintmax_t kMaxConfigBytes = uintmax_t(64) << 20;
 
 std::string lower(std::string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -162,7 +165,14 @@ std::shared_ptr<const ColorConfig> ColorConfig::create(const std::string& path) 
             std::istringstream text(kBuiltinConfig);
             impl->config = OCIO::Config::CreateFromStream(text);
         } else {
+            // A device or a pipe would be read forever, and a config is a few KB of text.
+            std::error_code error;
             if (!std::ifstream(path)) fail(Status::Io, "cannot open the OpenColorIO config '" + path + "'");
+            if (!std::filesystem::is_regular_file(path, error))
+                fail(Status::Io, "the OpenColorIO config '" + path + "' is not a regular file");
+            if (std::filesystem::file_size(path, error) > kMaxConfigBytes)
+                fail(Status::Format, "the OpenColorIO config '" + path + "' is over " +
+                                         std::to_string(kMaxConfigBytes >> 20) + " MB: not a config");
             impl->config = OCIO::Config::CreateFromFile(path.c_str());
         }
         impl->config->validate();

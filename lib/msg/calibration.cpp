@@ -357,7 +357,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         const float floor = maskFloor(response);
         for (size_t p = 0; p < n; ++p) {
             const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, toVdb(probes.positions[p]) * inverseVoxel);
-            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, floor);
+            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, floor, shading.scatterMaskDensity);
         }
     }
 

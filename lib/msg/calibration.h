@@ -55,16 +55,18 @@ struct DensityResponse {
     }
 };
 
-// The lookup's density mask clamp(max(ρ, floor), 0, 1)^power, floor = maskFloor(response): below
-// the densities the probes saw, mask × response stays at its value there instead of falling as
-// ρ^power, because multiple scattering in a faint fringe is that of the medium around it (the
-// fringe of the study scenes came out ×0.07–0.26 of the reference's with the mask falling).
+// The lookup's density mask clamp(max(ρ, floor) / saturation, 0, 1)^power, floor =
+// maskFloor(response): below the densities the probes saw, mask × response stays at its value
+// there instead of falling as ρ^power, because multiple scattering in a faint fringe is that of
+// the medium around it (the fringe of the study scenes came out ×0.07–0.26 of the reference's
+// with the mask falling). `saturation` is the density at which the mask reaches 1
+// (scatter_mask_density).
 inline float maskFloor(const DensityResponse& response) {
     return response.empty() ? 0.0f : std::exp(response.logDensity.front());
 }
-inline float densityMask(float rho, float power, float floor) {
+inline float densityMask(float rho, float power, float floor, float saturation) {
     if (!(power > 0)) return 1.0f;
-    const float clamped = std::clamp(std::max(rho, floor), 0.0f, 1.0f);
+    const float clamped = std::clamp(std::max(rho, floor) / saturation, 0.0f, 1.0f);
     return power == 1.0f ? clamped : std::pow(clamped, power);  // the default without a pow per lookup
 }
 

@@ -85,7 +85,8 @@ public:
     // (scaled and clamped): the raw value under the density mask and the bake's fitted density
     // response, which restore the detail the coarse grid cannot hold.
     Rgb fluence(Rgb raw, float rho) const {
-        const float mask = densityMask(rho, msg_.scene().shading.scatterMaskPower, maskFloor_);
+        const Shading& s = msg_.scene().shading;
+        const float mask = densityMask(rho, s.scatterMaskPower, maskFloor_, s.scatterMaskDensity);
         return raw * (mask * response_(rho));
     }
 

@@ -45,6 +45,7 @@ struct Integrator::State {
     bool anisotropic;    // a phase other than 1/(4π): every light sample weighs by its angle
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
     bool greyExtinction;  // the same σ_t in every channel: one exponential serves all three
+    std::unique_ptr<SpanWalker> legacyShadowSpans;  // quadrature "legacy": its own shadow marcher's
 
     State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg, const LightCaches* caches)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
@@ -70,6 +71,7 @@ struct Integrator::State {
         anisotropic = !shading.phase.isotropic();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         greyExtinction = shading.extinction.r == shading.extinction.g && shading.extinction.r == shading.extinction.b;
+        if (rs.legacyQuadrature) legacyShadowSpans = std::make_unique<SpanWalker>(grids.densitySpans.get());
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
@@ -86,6 +88,11 @@ struct Integrator::State {
             }
         }
     }
+
+    // The original LightGraph's march (RenderSettings::legacyQuadrature).
+    void marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, RadianceSample& out);
+    Rgb legacyShadow(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                     RandomStream& rng);
 
     Rgb shadowTransmittance(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
                             RandomStream& rng) {
@@ -149,6 +156,10 @@ struct Integrator::State {
 
     RadianceSample trace(Vec3 eye, Vec3 dir, RandomStream& rng) {
         RadianceSample out;
+        if (settings.legacyQuadrature) {
+            marchLegacy(eye, dir, rng, out);
+            return out;
+        }
         StepReservoir reservoir;
         // The bounces' own stream: every other term keeps its numbers whatever ms_bounces is.
         RandomStream bounceRng = rng.split(0x626f756e6365ULL);
@@ -260,6 +271,93 @@ struct Integrator::State {
         out.transmittance = T;
     }
 };
+
+// The original LightGraph's quadrature (RenderSettings::legacyQuadrature). Its steps are in
+// voxels of the density grid; here in world units, step = voxels x voxel size.
+namespace {
+
+// A step of `nominal` length jittered by ±25%, as the original drew them.
+double legacyStep(double nominal, RandomStream& rng) { return nominal * (1.0 + (double(rng.uniform()) - 0.5) * 0.5); }
+
+// The first sample of a span starting at t0: the lattice of the nominal step anchored at the
+// ray's origin, never the origin itself (the original's rays start just past it).
+double legacyFirstSample(double t0, double nominal) {
+    return nominal * std::max(1.0, std::ceil(t0 / nominal));
+}
+
+}  // namespace
+
+Rgb Integrator::State::legacyShadow(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                                    RandomStream& rng) {
+    if (!castShadows) return Rgb(1.0f);
+    const double step = settings.shadowStep * map.worldPerIndex, voxel = map.worldPerIndex;
+    const float cutoff = settings.cutoff;
+    SpanWalker& spans = *legacyShadowSpans;
+    if (!spans.start(index, indexPerWorld, map.worldPerIndex, 0, std::min(distance, kFarDistance))) return Rgb(1.0f);
+    Rgb T(1.0f);
+    double t0, t1;
+    while (spans.next(t0, t1)) {
+        t1 = std::min(t1, distance);
+        double h = legacyStep(step, rng);
+        for (double t = legacyFirstSample(t0, step); t <= t1; t += h) {
+            const float rho = shading.shadowDensity(density.sample(index + indexPerWorld * t));
+            if (float(rho * voxel) < cutoff) continue;
+            T = T * exp(shading.extinction * (-rho * float(h)));
+            if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff) return Rgb();
+            h = legacyStep(step, rng);
+        }
+        if (t1 >= distance) break;
+    }
+    return T;
+}
+
+void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, RadianceSample& out) {
+    const openvdb::Vec3d indexOrigin = map.position(eye);
+    const openvdb::Vec3d indexPerWorld = map.direction(dir);
+    if (!primarySpans.start(indexOrigin, indexPerWorld, map.worldPerIndex, 0, kFarDistance)) return;
+    RandomStream lightRng = rng.split(0x6c69676874ULL);
+    const double step = settings.primaryStep * map.worldPerIndex, voxel = map.worldPerIndex;
+    const float cutoff = settings.cutoff;
+    const Rgb singleWeight = shading.albedo * float(kInv4Pi);
+    Rgb T(1.0f);
+    double t0, t1;
+    while (primarySpans.next(t0, t1)) {
+        double h = legacyStep(step, rng);
+        for (double t = legacyFirstSample(t0, step); t <= t1; t += h) {
+            const openvdb::Vec3d index = indexOrigin + indexPerWorld * t;
+            const float rho = shading.primaryDensity(density.sample(index));
+            if (float(rho * voxel) < cutoff) continue;
+            const Rgb stepT = exp(shading.extinction * (-rho * float(h)));
+            const Rgb weight = T * (Rgb(1.0f) - stepT);  // its sources at the step's start
+            const Vec3 world = eye + dir * t;
+            if (needs.lights) {
+                Rgb incident;
+                for (const LightEntry& e : lights) {
+                    Rgb lightSum;
+                    for (int s = 0; s < e.samples; ++s) {
+                        const float u1 = rng.uniform(), u2 = rng.uniform();
+                        const LightSample ls = e.light->sample(world, u1, u2);
+                        if (ls.value.isBlack()) continue;
+                        Rgb value = ls.value * legacyShadow(index, map.direction(ls.toLight), ls.distance, lightRng);
+                        if (anisotropic) value = value * phaseWeight(ls.toLight, dir);
+                        lightSum += value;
+                    }
+                    incident += lightSum * (1.0f / float(e.samples));
+                }
+                out.single += weight * singleWeight * incident;
+            }
+            if (needs.emission) out.emission += weight * shading.emission(emissionAt(world, index));
+            if (multiple) out.multiple += weight * multiple->radiance(multiple->raw(toVdb(world)), rho, toVdb(world), dir);
+            T = T * stepT;
+            if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff) {
+                out.transmittance = T;
+                return;
+            }
+            h = legacyStep(step, rng);
+        }
+    }
+    out.transmittance = T;
+}
 
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings, IntegratorNeeds needs, const Msg* msg,
                        const LightCaches* caches)

@@ -22,6 +22,16 @@ RenderSettings RenderSettings::fromParams(const ParamReader& params) {
     s.lightCache.resolution = int(params.getInt("shadow_cache_resolution"));
     s.lightCache.environmentResolution = int(params.getInt("environment_cache_resolution"));
     s.lightCache.environmentSamples = int(params.getInt("environment_cache_samples"));
+    const std::string quadrature = params.getString("quadrature");
+    if (quadrature != "unbiased" && quadrature != "legacy")
+        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
+    s.legacyQuadrature = quadrature == "legacy";
+    if (s.legacyQuadrature) {
+        if (s.msBounces > 0)
+            fail(Status::InvalidArgument, "parameter 'ms_bounces' is " + std::to_string(s.msBounces) +
+                                              ": traced bounces need quadrature 'unbiased'");
+        s.lightCache.enabled = false;  // the original marched every shadow ray
+    }
     return s;
 }
 

@@ -20,6 +20,12 @@ struct RenderSettings {
     float cutoff = 0.005f;   // transmittance at which Russian roulette starts; 0 = never
     int msBounces = 0;       // traced scattering bounces before the MSG (0: the MSG alone)
     LightCacheSettings lightCache;  // enabled = false: shadow rays marched at every step
+    // The original LightGraph's quadrature (legacy mode): steps on a lattice anchored at each
+    // ray's origin and jittered by ±25% each, sources sampled at the start of their step, samples
+    // of density below `cutoff` per voxel skipped, rays ended when |T|² < cutoff; shadow rays
+    // marched (no caches), their first sample one step from the point. Biased; for matching
+    // the original's renders, never the default.
+    bool legacyQuadrature = false;
 
     static RenderSettings fromParams(const ParamReader& params);
 };

@@ -97,6 +97,7 @@ Shading Shading::fromParams(const ParamReader& params) {
     s.temperatureMax = float(params.getFloat("emission_temperature_max"));
     s.scatterScale = float(params.getFloat("scatter_scale"));
     s.scatterMaskPower = float(params.getFloat("scatter_mask_power"));
+    s.scatterMaskDensity = float(params.getFloat("scatter_mask_density"));
     s.scatterTint = toRgb(params.getFloat3("scatter_tint"));
     const std::string model = params.getString("emission_model");
     if (model != "per_length" && model != "opacity")

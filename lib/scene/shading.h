@@ -42,6 +42,7 @@ struct Shading {
     ColorRamp emissionRamp;
     float temperatureMin = 0, temperatureMax = 1;
     float scatterScale = 1.0f, scatterMaskPower = 1.0f;  // multiple-scattering lookup
+    float scatterMaskDensity = 1.0f;  // the primary density at which the lookup's mask reaches 1
     Rgb scatterTint{1.0f};
     bool emissionIsRadiance = false;  // emission_model "opacity": radiance weighted by opacity
     Phase phase;                      // isotropic unless anisotropy / the second lobe say otherwise

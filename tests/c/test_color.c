@@ -135,6 +135,8 @@ static void bad_configs_are_refused(void** state) {
     (void)state;
     LG_EXPECT_ERROR(lg_context_set_color_config(c, "/nonexistent/config.ocio"), LG_ERROR_IO, "cannot open");
     LG_EXPECT_ERROR(lg_context_set_color_config(c, garbage), LG_ERROR_FORMAT, "is not valid");
+    LG_EXPECT_ERROR(lg_context_set_color_config(c, "/dev/zero"), LG_ERROR_IO, "not a regular file");
+    LG_EXPECT_ERROR(lg_context_set_color_config(c, test_tmp_dir()), LG_ERROR_IO, "not a regular file");
     LG_EXPECT_ERROR(lg_context_set_color_config(c, linearless), LG_ERROR_INVALID_ARGUMENT, "no scene_linear role");
     LG_EXPECT_ERROR(lg_context_set_color_config(NULL, NULL), LG_ERROR_INVALID_ARGUMENT, "'context'");
     /* A refused config leaves the context as it was. */

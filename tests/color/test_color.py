@@ -208,3 +208,15 @@ def test_lights_of_another_working_space_are_refused():
     volume = lg.Volume.procedural("cloud", resolution=16, context=ctx)
     with pytest.raises(lg.InvalidArgumentError, match="'Linear Rec.709'.*'ACEScg'"):
         lg.Scene(volume, [light], context=ctx)
+
+
+def test_builtin_colours_named_in_the_working_space_are_not_touched():
+    """Under the built-in config a colour given in the working space by any of its names (or by
+    none) renders bit for bit the same: nothing is converted, as before colour management."""
+    ctx = context()
+    shading = {"volume_color": (0.9, 0.7, 0.5), "emission_ramp": "0:0,0,0 1:1,0.3,0.05"}
+    plain, _ = frame(ctx, light_color=(1.0, 0.55, 0.2), shading=shading, ms=True)
+    for name in ("Linear Rec.709", "lin_srgb", "scene_linear"):
+        named, _ = frame(ctx, light_color=(1.0, 0.55, 0.2), light_space=name,
+                         shading=dict(shading, color_space=name), ms=True)
+        assert np.array_equal(plain["beauty"], named["beauty"]), name

@@ -49,11 +49,13 @@ void mask_holds_at_the_first_knot(void**) {
     assert_true(std::fabs(floor - 0.25f) < 1e-6f);
     assert_true(lg::maskFloor(lg::DensityResponse()) == 0.0f);
     for (float rho : {0.0f, 1e-6f, 0.01f, 0.2f})
-        assert_true(std::fabs(lg::densityMask(rho, 1.0f, floor) * r(rho) - 0.25f * 0.5f) < 1e-6f);
-    assert_true(std::fabs(lg::densityMask(0.5f, 2.0f, floor) - 0.25f) < 1e-6f);  // above the floor: ρ^p
-    assert_true(lg::densityMask(7.0f, 1.0f, floor) == 1.0f);                     // clamped at 1
-    assert_true(std::fabs(lg::densityMask(0.01f, 1.0f, 0.0f) - 0.01f) < 1e-7f);  // no response: no floor
-    assert_true(lg::densityMask(0.01f, 0.0f, floor) == 1.0f);                    // power 0: no mask
+        assert_true(std::fabs(lg::densityMask(rho, 1.0f, floor, 1.0f) * r(rho) - 0.25f * 0.5f) < 1e-6f);
+    assert_true(std::fabs(lg::densityMask(0.5f, 2.0f, floor, 1.0f) - 0.25f) < 1e-6f);  // above the floor: ρ^p
+    assert_true(lg::densityMask(7.0f, 1.0f, floor, 1.0f) == 1.0f);                   // clamped at 1
+    assert_true(std::fabs(lg::densityMask(0.01f, 1.0f, 0.0f, 1.0f) - 0.01f) < 1e-7f);  // no response: no floor
+    assert_true(lg::densityMask(0.01f, 0.0f, floor, 1.0f) == 1.0f);                  // power 0: no mask
+    assert_true(std::fabs(lg::densityMask(0.5f, 1.0f, 0.0f, 4.0f) - 0.125f) < 1e-7f);  // saturating at density 4
+    assert_true(lg::densityMask(5.0f, 1.0f, 0.0f, 4.0f) == 1.0f);
 }
 
 }  // namespace
