@@ -104,6 +104,7 @@ struct Settings {
     std::string ramp, rampMin = "0", rampMax = "1";
     std::vector<json> lights;
     bool verbose = false, geoDump = false;
+    bool printScene = false;  // --print-scene: write the equivalent scene file to stdout instead
 };
 
 // dir:ψ:R,G,B:I:rx,ry,rz (SPEC §5.1) or env:ψ:R,G,B:I:S:path (§5.2), mapped to our lights.
@@ -200,6 +201,8 @@ Settings parse(const std::vector<std::string>& args) {
             s.verbose = true;
         } else if (a == "-geoDump") {
             s.geoDump = true;
+        } else if (a == "--print-scene") {
+            s.printScene = true;
         } else if (const auto it = valued.find(a); it != valued.end()) {
             if (i + 1 >= args.size()) bad(a, "needs a value");  // the original read past argv (U2)
             it->second(a, args[++i]);
@@ -220,28 +223,45 @@ Settings parse(const std::vector<std::string>& args) {
     return s;
 }
 
-// The density grid's voxel size: the original's coefficients are per voxel.
-double voxelSizeOf(const std::string& path) {
+// What the mapping needs of the density grid: its voxel size (the original's coefficients are
+// per voxel) and the share of its bounding box its active voxels fill (its darts fell in the box).
+struct DensityGrid {
+    double voxelSize = 0, activeFraction = 1;
+};
+DensityGrid densityGridOf(const std::string& path) {
     Context context;
     check(lg_context_create(context.out()));
     lg_vdb_info* info = nullptr;
     check(lg_vdb_inspect(context.get(), path.c_str(), &info), "-vdbIn");
     size_t count = 0;
     lg_vdb_info_grid_count(info, &count);
-    double h = 0;
+    DensityGrid g;
     for (size_t i = 0; i < count; ++i) {
         const char* name;
-        double size;
-        lg_vdb_info_grid(info, i, &name, nullptr, nullptr, &size, nullptr, nullptr, nullptr, nullptr);
-        if (std::string(name) == "density") h = size;
+        uint64_t active;
+        double size, lo[3], hi[3];
+        lg_vdb_info_grid(info, i, &name, nullptr, &active, &size, lo, hi, nullptr, nullptr);
+        if (std::string(name) != "density") continue;
+        g.voxelSize = size;
+        double box = 1;
+        for (int a = 0; a < 3; ++a) box *= std::max(hi[a] - lo[a], size);
+        g.activeFraction = std::clamp(double(active) * size * size * size / box, 1e-6, 1.0);
     }
     lg_vdb_info_release(info);
-    if (!(h > 0)) bad("-vdbIn", "'" + path + "' has no grid named 'density'");
-    return h;
+    if (!(g.voxelSize > 0)) bad("-vdbIn", "'" + path + "' has no grid named 'density'");
+    return g;
 }
 
+// The original threw 10^6 darts per graph into the density's bounding box; ours land in its
+// active voxels, so as many of ours as of its fell in the medium (its nearly saturated packing
+// puts relatively more vertices in thin wisps than a sparser throw does).
+constexpr double kOriginalDarts = 1e6;
+constexpr int kOriginalPoints = 750;
+
 json toScene(const Settings& s) {
-    const double h = voxelSizeOf(s.vdbIn);
+    const DensityGrid grid = densityGridOf(s.vdbIn);
+    const double h = grid.voxelSize;
+    const int darts = std::max(1, int(std::lround(kOriginalDarts * grid.activeFraction / kOriginalPoints)));
     // Per-voxel optical depth σ ρ Δ_voxels = σ (ρ/h) Δ_world: the density scale, its clamp and
     // the scatter-density floor all take a 1/h.
     const double alpha[3] = {s.volumeColor.x * s.scattering.x / (s.scattering.x + s.absorption.x),
@@ -281,9 +301,11 @@ json toScene(const Settings& s) {
                 {{"iterations", s.iterations},
                  {"step", s.shadowStep},
                  {"scatter_density_scale", s.scatterDensityScale},
-                 {"scatter_density_min", s.scatterDensityMin / h}}},
+                 {"scatter_density_min", s.scatterDensityMin / h},
+                 {"darts_per_point", darts},
+                 {"quadrature", "legacy"}}},
                {"bake", {{"grid_factor", s.gridFactor}, {"points_per_kernel", s.pointsPerKernel},
-                         {"energy_model", "conserve"}}}};
+                         {"energy_model", "conserve"}, {"quadrature", "legacy"}}}};
     return {{"volume", {{"file", s.vdbIn}}}, {"shading", shading}, {"lights", s.lights},     {"camera", camera},
             {"render", render},              {"multiple_scattering", ms}, {"output", {{"exr", s.exrOut}, {"aov_naming", "legacy"}}}};
 }
@@ -309,6 +331,10 @@ bool isLegacyCommandLine(const std::vector<std::string>& args) {
 int runLegacy(const std::vector<std::string>& args) {
     try {
         const Settings settings = parse(args);
+        if (settings.printScene) {
+            std::printf("%s\n", toScene(settings).dump(2).c_str());
+            return 0;
+        }
         CommonOptions common;
         common.verbose = settings.verbose;
         common.quiet = !settings.verbose;

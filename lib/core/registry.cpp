@@ -130,6 +130,9 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("graph", "path_cutoff", 1e-6, 0, 0.1, false,
                    "Paths whose transmittance (in the most transmissive channel) is below this carry no "
                    "light and are not searched further; 0 keeps every path."),
+        stringParam("graph", "quadrature", "unbiased",
+                    "unbiased: edge depths by the midpoint rule; legacy: the original LightGraph's samples every "
+                    "step from one step off the edge's start — for matching its renders."),
         intParam("graph", "path_cache_mb", 1024, 0, 1000000,
                  "Memory for all-pairs path depths kept in the graph; above it paths are recomputed "
                  "at every bake."),
@@ -177,6 +180,10 @@ std::vector<ParamSpec> buildRegistry() {
                     "on: with an anisotropic phase, light diffuses through the graph in the similarity "
                     "relation's reduced medium, scattering * (1 - mean g); off: in the true medium, "
                     "which measured closer (docs/trade.md). The probes always sample the phase exactly."),
+        stringParam("msg", "quadrature", "unbiased",
+                    "unbiased: vertex shadow rays jittered, with Russian roulette (or the light caches); legacy: "
+                    "the original LightGraph's fixed steps from one step off the vertex, densities below cutoff "
+                    "per voxel skipped, |T|^2 < cutoff blocked — for matching its renders."),
         floatParam("msg", "skip_below", 0.01, 0, 1, false,
                    "Skip the bake (an MSG of zeros, with a log line) when the probes find multiple "
                    "scattering below this fraction of single scattering; 0 never skips."),

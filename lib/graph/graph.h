@@ -36,6 +36,9 @@ struct GraphSettings {
     float scatterDensityMin = 0.025f;
     int64_t pathCacheMegabytes = 1024;
     double pathCutoff = 1e-6;       // paths whose transmittance falls below this carry no light
+    // Edge depth by the original LightGraph's quadrature (legacy mode): samples every `step` from
+    // one step off the edge's start, each standing for a whole step, instead of the midpoint rule.
+    bool legacyQuadrature = false;
 
     static GraphSettings fromParams(const ParamReader& params);
     // The density the multiple-scattering medium sees: ρ · s_d · s_sh · s_ms, clamped.

@@ -35,6 +35,10 @@ GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     s.scatterDensityMin = float(p.getFloat("scatter_density_min"));
     s.pathCacheMegabytes = p.getInt("path_cache_mb");
     s.pathCutoff = p.getFloat("path_cutoff");
+    const std::string quadrature = p.getString("quadrature");
+    if (quadrature != "unbiased" && quadrature != "legacy")
+        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
+    s.legacyQuadrature = quadrature == "legacy";
     if (int64_t(s.growthChecks) > int64_t(s.dartsPerPoint) * s.points)
         fail(Status::InvalidArgument, "parameter 'growth_checks' (" + std::to_string(s.growthChecks) +
                                           ") exceeds the darts thrown (darts_per_point x points = " +
@@ -171,6 +175,7 @@ struct IterationBuilder {
         const openvdb::Vec3d index = map.position(from), perWorld = map.direction(dir);
         if (!spans.start(index, perWorld, map.worldPerIndex, 0, length)) return 0;
         const double stepWorld = settings.step * volume.voxelSize();
+        if (settings.legacyQuadrature) return legacyDepth(index, perWorld, length, stepWorld);
         const int steps = std::max(1, int(std::ceil(length / stepWorld)));
         const double dt = length / steps;
         double depth = 0, t0, t1;
@@ -182,6 +187,20 @@ struct IterationBuilder {
                 depth += std::max(settings.scatterDensity(shading, density.sample(index + perWorld * t)),
                                   settings.scatterDensityMin) * dt;
             }
+            if (t1 >= length) break;
+        }
+        return float(depth);
+    }
+
+    // The original's edge depth (GraphSettings::legacyQuadrature), the spans already started: a
+    // sample every step from one step off the start (legacyFirstSample), each weighing a step.
+    float legacyDepth(const openvdb::Vec3d& index, const openvdb::Vec3d& perWorld, double length, double step) {
+        double depth = 0, t0, t1;
+        while (spans.next(t0, t1)) {
+            t1 = std::min(t1, length);
+            for (double t = legacyFirstSample(t0, step); t <= t1; t += step)
+                depth += std::max(settings.scatterDensity(shading, density.sample(index + perWorld * t)),
+                                  settings.scatterDensityMin) * step;
             if (t1 >= length) break;
         }
         return float(depth);

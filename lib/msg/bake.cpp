@@ -45,6 +45,11 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
     if (cache != "on" && cache != "off")
         fail(Status::InvalidArgument, "parameter 'shadow_cache' is '" + cache + "'; expected on or off");
     s.lightCache.enabled = cache == "on";
+    const std::string quadrature = p.getString("quadrature");
+    if (quadrature != "unbiased" && quadrature != "legacy")
+        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
+    s.legacyQuadrature = quadrature == "legacy";
+    if (s.legacyQuadrature) s.lightCache.enabled = false;
     return s;
 }
 
@@ -66,12 +71,16 @@ public:
     VertexLighter(const Scene& lights, const Shading& transport, const GraphSettings& graph, const BakeSettings& bake,
                   const LightCaches* caches)
         : scene_(lights), shading_(lights.shading), transport_(transport), graph_(graph), bake_(bake),
-          caches_(graph.scatterDensityScale == 1 ? caches : nullptr), map_(*lights.volume->grids().density),
-          shadows_(*lights.volume,
-                   {shading_.densityScale * shading_.shadowDensityScale * graph.scatterDensityScale, shading_.densityMax},
-                   graph.step * lights.volume->voxelSize(), minPositiveComponent(shading_.extinction), bake.cutoff),
+          caches_(graph.scatterDensityScale == 1 && !bake.legacyQuadrature ? caches : nullptr),
+          map_(*lights.volume->grids().density),
+          shadows_(*lights.volume, shadowMedium(), graph.step * lights.volume->voxelSize(),
+                   minPositiveComponent(shading_.extinction), bake.cutoff),
           density_(*lights.volume->grids().density) {
         if (lights.emits()) emission_ = std::make_unique<GridSampler>(*lights.volume->grids().emission);
+        if (bake.legacyQuadrature)
+            legacyShadows_ = std::make_unique<LegacyShadowMarcher>(*lights.volume, shadowMedium(),
+                                                                    graph.step * lights.volume->voxelSize(),
+                                                                    shading_.extinction, bake.cutoff, /*jitter=*/false);
     }
 
     // L_v = albedo · Σ_lights mean(value · T) + emission, T through the scatter density.
@@ -91,6 +100,10 @@ public:
                 const float u1 = rng.uniform(), u2 = rng.uniform();
                 const LightSample ls = light->sample(p, u1, u2);
                 if (ls.value.isBlack()) continue;
+                if (legacyShadows_) {
+                    lightSum += ls.value * legacyShadows_->transmittance(index, map_.direction(ls.toLight), ls.distance, rng);
+                    continue;
+                }
                 const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
                 lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
             }
@@ -123,6 +136,11 @@ public:
     }
 
 private:
+    // The medium of the vertices' shadow rays: the shadow density, times scatter_density_scale.
+    DensityMapping shadowMedium() const {
+        return {shading_.densityScale * shading_.shadowDensityScale * graph_.scatterDensityScale, shading_.densityMax};
+    }
+
     // An emitter of j per length in a medium of extinction σ glows with radiance j/σ; as light
     // arriving from every direction that is 4π j/σ (σ floored by the scatter-density minimum).
     // With emission_model "opacity" the ramp gives that radiance directly.
@@ -144,6 +162,7 @@ private:
     const LightCaches* caches_;
     IndexMap map_;
     ShadowMarcher shadows_;
+    std::unique_ptr<LegacyShadowMarcher> legacyShadows_;  // null: unbiased marching
     GridSampler density_;
     std::unique_ptr<GridSampler> emission_;
 };

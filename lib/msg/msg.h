@@ -47,6 +47,9 @@ struct BakeSettings {
     // The bake is skipped (an MSG of zeros) when the probes find multiple scattering below this
     // fraction of single scattering; 0 never skips.
     double skipBelow = 0.01;
+    // Vertex shadow rays by the original LightGraph's fixed-step quadrature (LegacyShadowMarcher,
+    // legacy mode), never the light caches.
+    bool legacyQuadrature = false;
 
     static BakeSettings fromParams(const ParamReader& params);
 };

@@ -45,7 +45,7 @@ struct Integrator::State {
     bool anisotropic;    // a phase other than 1/(4π): every light sample weighs by its angle
     bool castShadows;    // false when shadow rays see no density (shadow_density_scale 0)
     bool greyExtinction;  // the same σ_t in every channel: one exponential serves all three
-    std::unique_ptr<SpanWalker> legacyShadowSpans;  // quadrature "legacy": its own shadow marcher's
+    std::unique_ptr<LegacyShadowMarcher> legacyShadows;  // quadrature "legacy"
 
     State(const Scene& s, const RenderSettings& rs, IntegratorNeeds n, const Msg* msg, const LightCaches* caches)
         : scene(s), shading(s.shading), settings(rs), needs(n), map(*s.volume->grids().density),
@@ -71,7 +71,10 @@ struct Integrator::State {
         anisotropic = !shading.phase.isotropic();
         castShadows = shading.shadowDensityScale > 0 && shading.densityScale > 0;
         greyExtinction = shading.extinction.r == shading.extinction.g && shading.extinction.r == shading.extinction.b;
-        if (rs.legacyQuadrature) legacyShadowSpans = std::make_unique<SpanWalker>(grids.densitySpans.get());
+        if (rs.legacyQuadrature)
+            legacyShadows = std::make_unique<LegacyShadowMarcher>(
+                *s.volume, DensityMapping{s.shading.densityScale * s.shading.shadowDensityScale, s.shading.densityMax},
+                rs.shadowStep * s.volume->voxelSize(), s.shading.extinction, rs.cutoff, /*jitter=*/true);
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
@@ -91,8 +94,6 @@ struct Integrator::State {
 
     // The original LightGraph's march (RenderSettings::legacyQuadrature).
     void marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, RadianceSample& out);
-    Rgb legacyShadow(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
-                     RandomStream& rng);
 
     Rgb shadowTransmittance(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
                             RandomStream& rng) {
@@ -274,43 +275,6 @@ struct Integrator::State {
 
 // The original LightGraph's quadrature (RenderSettings::legacyQuadrature). Its steps are in
 // voxels of the density grid; here in world units, step = voxels x voxel size.
-namespace {
-
-// A step of `nominal` length jittered by ±25%, as the original drew them.
-double legacyStep(double nominal, RandomStream& rng) { return nominal * (1.0 + (double(rng.uniform()) - 0.5) * 0.5); }
-
-// The first sample of a span starting at t0: the lattice of the nominal step anchored at the
-// ray's origin, never the origin itself (the original's rays start just past it).
-double legacyFirstSample(double t0, double nominal) {
-    return nominal * std::max(1.0, std::ceil(t0 / nominal));
-}
-
-}  // namespace
-
-Rgb Integrator::State::legacyShadow(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
-                                    RandomStream& rng) {
-    if (!castShadows) return Rgb(1.0f);
-    const double step = settings.shadowStep * map.worldPerIndex, voxel = map.worldPerIndex;
-    const float cutoff = settings.cutoff;
-    SpanWalker& spans = *legacyShadowSpans;
-    if (!spans.start(index, indexPerWorld, map.worldPerIndex, 0, std::min(distance, kFarDistance))) return Rgb(1.0f);
-    Rgb T(1.0f);
-    double t0, t1;
-    while (spans.next(t0, t1)) {
-        t1 = std::min(t1, distance);
-        double h = legacyStep(step, rng);
-        for (double t = legacyFirstSample(t0, step); t <= t1; t += h) {
-            const float rho = shading.shadowDensity(density.sample(index + indexPerWorld * t));
-            if (float(rho * voxel) < cutoff) continue;
-            T = T * exp(shading.extinction * (-rho * float(h)));
-            if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff) return Rgb();
-            h = legacyStep(step, rng);
-        }
-        if (t1 >= distance) break;
-    }
-    return T;
-}
-
 void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, RadianceSample& out) {
     const openvdb::Vec3d indexOrigin = map.position(eye);
     const openvdb::Vec3d indexPerWorld = map.direction(dir);
@@ -322,7 +286,7 @@ void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, Radia
     Rgb T(1.0f);
     double t0, t1;
     while (primarySpans.next(t0, t1)) {
-        double h = legacyStep(step, rng);
+        double h = legacyStep(step, true, rng);
         for (double t = legacyFirstSample(t0, step); t <= t1; t += h) {
             const openvdb::Vec3d index = indexOrigin + indexPerWorld * t;
             const float rho = shading.primaryDensity(density.sample(index));
@@ -338,7 +302,10 @@ void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, Radia
                         const float u1 = rng.uniform(), u2 = rng.uniform();
                         const LightSample ls = e.light->sample(world, u1, u2);
                         if (ls.value.isBlack()) continue;
-                        Rgb value = ls.value * legacyShadow(index, map.direction(ls.toLight), ls.distance, lightRng);
+                        Rgb value = ls.value;
+                        if (castShadows)
+                            value = value * legacyShadows->transmittance(index, map.direction(ls.toLight), ls.distance,
+                                                                         lightRng);
                         if (anisotropic) value = value * phaseWeight(ls.toLight, dir);
                         lightSum += value;
                     }
@@ -353,7 +320,7 @@ void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, Radia
                 out.transmittance = T;
                 return;
             }
-            h = legacyStep(step, rng);
+            h = legacyStep(step, true, rng);
         }
     }
     out.transmittance = T;

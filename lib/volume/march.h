@@ -106,4 +106,57 @@ private:
     double rouletteDepth_, rouletteHalving_;
 };
 
+// The original LightGraph's quadrature (legacy mode). A step of `nominal` length, jittered by
+// ±25% when `jitter`, as it drew them.
+inline double legacyStep(double nominal, bool jitter, RandomStream& rng) {
+    return jitter ? nominal * (1.0 + (double(rng.uniform()) - 0.5) * 0.5) : nominal;
+}
+// The first sample of a span starting at t0: on the lattice of the nominal step anchored at the
+// ray's origin, never the origin itself (its rays start just past it).
+inline double legacyFirstSample(double t0, double nominal) { return nominal * std::max(1.0, std::ceil(t0 / nominal)); }
+
+// Its shadow rays: samples from legacyFirstSample on, each standing for the step that follows
+// it; a density below `cutoff` per voxel is skipped; the light is blocked once |T|² < cutoff.
+// Biased (the first step's occlusion is never seen); for matching its renders. One per thread.
+class LegacyShadowMarcher {
+public:
+    // `step` in world units; `mapping` the density the rays see.
+    LegacyShadowMarcher(const Volume& volume, DensityMapping mapping, double step, Rgb extinction, float cutoff,
+                        bool jitter)
+        : spans_(volume.grids().densitySpans.get()), density_(*volume.grids().density),
+          voxel_(volume.voxelSize()), mapping_(mapping), step_(step), extinction_(extinction), cutoff_(cutoff),
+          jitter_(jitter) {}
+
+    Rgb transmittance(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                      RandomStream& rng) {
+        const double tmax = std::min(distance, kFarDistance);
+        if (!spans_.start(index, indexPerWorld, voxel_, 0, tmax)) return Rgb(1.0f);
+        Rgb T(1.0f);
+        double t0, t1;
+        while (spans_.next(t0, t1)) {
+            t1 = std::min(t1, tmax);
+            double h = legacyStep(step_, jitter_, rng);
+            for (double t = legacyFirstSample(t0, step_); t <= t1; t += h) {
+                const float rho = mapping_(density_.sample(index + indexPerWorld * t));
+                if (float(rho * voxel_) < cutoff_) continue;
+                T = T * exp(extinction_ * (-rho * float(h)));
+                if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff_) return Rgb();
+                h = legacyStep(step_, jitter_, rng);
+            }
+            if (t1 >= tmax) break;
+        }
+        return T;
+    }
+
+private:
+    SpanWalker spans_;
+    GridSampler density_;
+    double voxel_;
+    DensityMapping mapping_;
+    double step_;
+    Rgb extinction_;
+    float cutoff_;
+    bool jitter_;
+};
+
 }  // namespace lg
