@@ -252,16 +252,16 @@ DensityGrid densityGridOf(const std::string& path) {
     return g;
 }
 
-// The original threw 10^6 darts per graph into the density's bounding box; ours land in its
-// active voxels, so as many of ours as of its fell in the medium (its nearly saturated packing
-// puts relatively more vertices in thin wisps than a sparser throw does).
+// The original threw 10^6 darts per graph into the box of the active voxels: its nearly
+// saturated packing puts relatively more vertices in thin wisps than a sparser throw does, and
+// the box reaches the thin shell around active voxels that ours (in active voxels) does not.
 constexpr double kOriginalDarts = 1e6;
 constexpr int kOriginalPoints = 750;
 
 json toScene(const Settings& s) {
     const DensityGrid grid = densityGridOf(s.vdbIn);
     const double h = grid.voxelSize;
-    const int darts = std::max(1, int(std::lround(kOriginalDarts * grid.activeFraction / kOriginalPoints)));
+    const int darts = int(std::lround(kOriginalDarts / kOriginalPoints));
     // Per-voxel optical depth σ ρ Δ_voxels = σ (ρ/h) Δ_world: the density scale, its clamp and
     // the scatter-density floor all take a 1/h.
     const double alpha[3] = {s.volumeColor.x * s.scattering.x / (s.scattering.x + s.absorption.x),
@@ -303,9 +303,12 @@ json toScene(const Settings& s) {
                  {"scatter_density_scale", s.scatterDensityScale},
                  {"scatter_density_min", s.scatterDensityMin / h},
                  {"darts_per_point", darts},
+                 {"dart_region", "box"},
+                 {"edge_order", "index"},
+                 {"spacing_update", "ratio"},
                  {"quadrature", "legacy"}}},
                {"bake", {{"grid_factor", s.gridFactor}, {"points_per_kernel", s.pointsPerKernel},
-                         {"energy_model", "conserve"}, {"quadrature", "legacy"}}}};
+                         {"energy_model", "conserve"}, {"quadrature", "legacy"}, {"cutoff", s.cutoff}}}};
     return {{"volume", {{"file", s.vdbIn}}}, {"shading", shading}, {"lights", s.lights},     {"camera", camera},
             {"render", render},              {"multiple_scattering", ms}, {"output", {{"exr", s.exrOut}, {"aov_naming", "legacy"}}}};
 }

@@ -130,6 +130,15 @@ std::vector<ParamSpec> buildRegistry() {
         floatParam("graph", "path_cutoff", 1e-6, 0, 0.1, false,
                    "Paths whose transmittance (in the most transmissive channel) is below this carry no "
                    "light and are not searched further; 0 keeps every path."),
+        stringParam("graph", "spacing_update", "tempered",
+                    "How the minimum spacing follows the point-count schedule: 'tempered' — shrinking only as far "
+                    "as the spacing turned darts away; 'ratio' — by the whole count ratio, as the original."),
+        stringParam("graph", "dart_region", "active",
+                    "Where candidate points are drawn: 'active' — the active voxels' cells; 'box' — their centres' "
+                    "bounding box, as the original (darts_per_point then counts darts in the whole box)."),
+        stringParam("graph", "edge_order", "nearest",
+                    "Which partners within the connection radius a vertex's edges go to: 'nearest' first, or "
+                    "'index' — the first in acceptance order, as the original LightGraph's greedy loop."),
         stringParam("graph", "quadrature", "unbiased",
                     "unbiased: edge depths by the midpoint rule; legacy: the original LightGraph's samples every "
                     "step from one step off the edge's start — for matching its renders."),

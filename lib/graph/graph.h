@@ -39,6 +39,16 @@ struct GraphSettings {
     // Edge depth by the original LightGraph's quadrature (legacy mode): samples every `step` from
     // one step off the edge's start, each standing for a whole step, instead of the midpoint rule.
     bool legacyQuadrature = false;
+    // Edges to each vertex's first partners in acceptance order (the original's greedy loop,
+    // SPEC §3.4) instead of the nearest ones.
+    bool indexOrderEdges = false;
+    // The spacing's squared scale by the whole count ratio at every growth check, as the
+    // original (which shrinks it even where the density, not the spacing, turned darts away).
+    bool ratioSpacingUpdate = false;
+    // Darts uniform in the box of the active voxels' centres, as the original threw them (they
+    // also reach the half-voxel shell around active voxels where the trilinear density is above
+    // dart_density), instead of in the active voxels' cells.
+    bool boxDarts = false;
 
     static GraphSettings fromParams(const ParamReader& params);
     // The density the multiple-scattering medium sees: ρ · s_d · s_sh · s_ms, clamped.

@@ -39,6 +39,18 @@ GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     if (quadrature != "unbiased" && quadrature != "legacy")
         fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
     s.legacyQuadrature = quadrature == "legacy";
+    const std::string order = p.getString("edge_order");
+    if (order != "nearest" && order != "index")
+        fail(Status::InvalidArgument, "parameter 'edge_order' is '" + order + "'; expected nearest or index");
+    s.indexOrderEdges = order == "index";
+    const std::string update = p.getString("spacing_update");
+    if (update != "tempered" && update != "ratio")
+        fail(Status::InvalidArgument, "parameter 'spacing_update' is '" + update + "'; expected tempered or ratio");
+    s.ratioSpacingUpdate = update == "ratio";
+    const std::string darts = p.getString("dart_region");
+    if (darts != "active" && darts != "box")
+        fail(Status::InvalidArgument, "parameter 'dart_region' is '" + darts + "'; expected active or box");
+    s.boxDarts = darts == "box";
     if (int64_t(s.growthChecks) > int64_t(s.dartsPerPoint) * s.points)
         fail(Status::InvalidArgument, "parameter 'growth_checks' (" + std::to_string(s.growthChecks) +
                                           ") exceeds the darts thrown (darts_per_point x points = " +
@@ -80,10 +92,13 @@ struct IterationBuilder {
     SpanWalker spans;
     IndexMap map;
     AllPairsScratch paths;
+    openvdb::CoordBBox activeBox;  // of the active voxels (dart_region box)
 
     IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const ActiveRegion& r)
         : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(densityGrid),
-          spans(v.grids().densitySpans.get()), map(densityGrid) {}
+          spans(v.grids().densitySpans.get()), map(densityGrid) {
+        if (g.boxDarts) activeBox = densityGrid.evalActiveVoxelBoundingBox();
+    }
 
     // SPEC §3.3 with candidates inside active voxels: the minimum spacing adapts so that about
     // `points` darts are accepted by the end of the budget; stops once `points` are placed.
@@ -99,7 +114,7 @@ struct IterationBuilder {
         const int batch = darts / settings.growthChecks;
         int spacingRejections = 0, accepted = 0;  // in the current batch
         for (int t = 0; t < darts && int(it.points.size()) < settings.points; ++t) {
-            const openvdb::Vec3d index = region.draw(rng);
+            const openvdb::Vec3d index = settings.boxDarts ? drawInBox(rng) : region.draw(rng);
             if ((t + 1) % batch == 0) {
                 const double expected = std::floor(settings.points * std::pow(double(t) / darts, settings.growthPower));
                 const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
@@ -111,7 +126,7 @@ struct IterationBuilder {
                 if (!it.points.empty()) {
                     const int tested = spacingRejections + accepted;
                     const double binding = tested > 0 ? double(spacingRejections) / tested : 0.0;
-                    q *= ratio >= 1 ? ratio : std::pow(ratio, binding);
+                    q *= ratio >= 1 || settings.ratioSpacingUpdate ? ratio : std::pow(ratio, binding);
                 }
                 spacingRejections = accepted = 0;
                 // Keep cells about one spacing wide so a collision check looks at few points.
@@ -136,7 +151,16 @@ struct IterationBuilder {
         it.spacing = std::sqrt(qLast);
     }
 
-    // Pairs within connection_radius x spacing, nearest first, at most max_edges per vertex.
+    // A uniform index-space position in the box of the active voxels' centres (dart_region box).
+    openvdb::Vec3d drawInBox(RandomStream& rng) const {
+        const double x = rng.uniformDouble(), y = rng.uniformDouble(), z = rng.uniformDouble();
+        return {activeBox.min().x() + x * (activeBox.max().x() - activeBox.min().x()),
+                activeBox.min().y() + y * (activeBox.max().y() - activeBox.min().y()),
+                activeBox.min().z() + z * (activeBox.max().z() - activeBox.min().z())};
+    }
+
+    // Pairs within connection_radius x spacing, nearest first (or in index order), at most
+    // max_edges per vertex.
     void connect(GraphIteration& it) {
         const double radius = settings.connectionRadius * it.spacing, r2 = radius * radius;
         const Vec3 lo = volume.boundsMin() - Vec3(1, 1, 1) * volume.voxelSize();
@@ -154,7 +178,10 @@ struct IterationBuilder {
                 const double d2 = squaredDistance(it.points[i], it.points[j]);
                 if (d2 < r2) pairs.push_back({d2, int32_t(i), j});
             });
-        std::sort(pairs.begin(), pairs.end(), [](const Candidate& x, const Candidate& y) {
+        // Nearest first; or, as the original, each vertex's first partners in acceptance order.
+        const bool byIndex = settings.indexOrderEdges;
+        std::sort(pairs.begin(), pairs.end(), [byIndex](const Candidate& x, const Candidate& y) {
+            if (byIndex) return x.a != y.a ? x.a < y.a : x.b < y.b;
             return x.d2 != y.d2 ? x.d2 < y.d2 : (x.a != y.a ? x.a < y.a : x.b < y.b);
         });
         std::vector<int> degree(it.points.size(), 0);

@@ -317,7 +317,7 @@ void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, Radia
             if (multiple) out.multiple += weight * multiple->radiance(multiple->raw(toVdb(world)), rho, toVdb(world), dir);
             T = T * stepT;
             if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff) {
-                out.transmittance = T;
+                out.transmittance = Rgb();  // opaque from here (the original kept the residue, SPEC §8 B9)
                 return;
             }
             h = legacyStep(step, true, rng);
