@@ -81,6 +81,45 @@ double squaredDistance(const Vec3& a, const Vec3& b) {
     return dot(d, d);
 }
 
+// Darts uniform in the box of the active voxels' centres (dart_region box), as the original threw
+// them. Only those in the cells of the density's filter mask (its active voxels dilated by one:
+// where the trilinear density can be above zero) can be accepted, so they are drawn there, and
+// `hitChance` is the share of the box those cells cover.
+struct BoxDarts {
+    openvdb::CoordBBox box;  // of the active voxels' centres
+    MaskRegion reachable;
+    double hitChance = 1;
+
+    BoxDarts(const openvdb::FloatGrid& density, const openvdb::BoolGrid& mask)
+        : box(density.evalActiveVoxelBoundingBox()), reachable(mask) {
+        const openvdb::Vec3d lo = box.min().asVec3d(), hi = box.max().asVec3d();
+        double inside = 0;  // volume of the mask's cells within the box, in voxels
+        for (auto v = mask.cbeginValueOn(); v; ++v) {
+            openvdb::CoordBBox cells;
+            v.getBoundingBox(cells);
+            double overlap = 1;
+            for (int a = 0; a < 3; ++a)
+                overlap *= std::max(0.0, std::min(hi[a], cells.max()[a] + 0.5) - std::max(lo[a], cells.min()[a] - 0.5));
+            inside += overlap;
+        }
+        double volume = 1;
+        for (int a = 0; a < 3; ++a) volume *= hi[a] - lo[a];
+        hitChance = volume > 0 ? std::clamp(inside / volume, 1e-9, 1.0) : 1.0;
+    }
+
+    // A uniform position in the mask's cells within the box.
+    openvdb::Vec3d draw(RandomStream& rng) const {
+        const openvdb::Vec3d lo = box.min().asVec3d(), hi = box.max().asVec3d();
+        for (int attempt = 0; attempt < 10000; ++attempt) {
+            const openvdb::Vec3d p = reachable.draw(rng);
+            if (p.x() >= lo.x() && p.y() >= lo.y() && p.z() >= lo.z() && p.x() <= hi.x() && p.y() <= hi.y() &&
+                p.z() <= hi.z())
+                return p;
+        }
+        return (lo + hi) * 0.5;  // a degenerate box: its centre
+    }
+};
+
 // Everything one worker needs to build iterations: per-thread accessors and walkers.
 struct IterationBuilder {
     const Volume& volume;
@@ -92,13 +131,12 @@ struct IterationBuilder {
     SpanWalker spans;
     IndexMap map;
     AllPairsScratch paths;
-    openvdb::CoordBBox activeBox;  // of the active voxels (dart_region box)
+    const BoxDarts* boxDarts;  // dart_region box; null: darts in the active voxels
 
-    IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const ActiveRegion& r)
+    IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const ActiveRegion& r,
+                     const BoxDarts* box)
         : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(densityGrid),
-          spans(v.grids().densitySpans.get()), map(densityGrid) {
-        if (g.boxDarts) activeBox = densityGrid.evalActiveVoxelBoundingBox();
-    }
+          spans(v.grids().densitySpans.get()), map(densityGrid), boxDarts(box) {}
 
     // SPEC §3.3 with candidates inside active voxels: the minimum spacing adapts so that about
     // `points` darts are accepted by the end of the budget; stops once `points` are placed.
@@ -113,29 +151,44 @@ struct IterationBuilder {
         const int darts = settings.dartsPerPoint * settings.points;
         const int batch = darts / settings.growthChecks;
         int spacingRejections = 0, accepted = 0;  // in the current batch
-        for (int t = 0; t < darts && int(it.points.size()) < settings.points; ++t) {
-            const openvdb::Vec3d index = settings.boxDarts ? drawInBox(rng) : region.draw(rng);
-            if ((t + 1) % batch == 0) {
-                const double expected = std::floor(settings.points * std::pow(double(t) / darts, settings.growthPower));
-                const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
-                // Shrink only as far as the spacing is what turned darts away (the share of
-                // spacing rejections among darts that passed the density test): when the
-                // density rejects them a smaller spacing adds nothing, and compounding the
-                // shrink would collapse it, and the connection radius, towards 0 as the
-                // original's did (SPEC §8 B10). With no point yet, keep it too.
-                if (!it.points.empty()) {
-                    const int tested = spacingRejections + accepted;
-                    const double binding = tested > 0 ? double(spacingRejections) / tested : 0.0;
-                    q *= ratio >= 1 || settings.ratioSpacingUpdate ? ratio : std::pow(ratio, binding);
-                }
-                spacingRejections = accepted = 0;
-                // Keep cells about one spacing wide so a collision check looks at few points.
-                const double spacing = std::sqrt(q);
-                if (spacing < 0.5 * occupied.cell() || spacing > 2 * occupied.cell()) {
-                    occupied = PointGrid(lo - margin, hi + margin, spacing);
-                    for (size_t i = 0; i < it.points.size(); ++i) occupied.insert(it.points[i], int32_t(i));
-                }
+        // The growth check at dart t, before that dart is tested (SPEC §3.3 step 3).
+        const auto growthCheck = [&](int t) {
+            const double expected = std::floor(settings.points * std::pow(double(t) / darts, settings.growthPower));
+            const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
+            // Shrink only as far as the spacing is what turned darts away (the share of
+            // spacing rejections among darts that passed the density test): when the
+            // density rejects them a smaller spacing adds nothing, and compounding the
+            // shrink would collapse it, and the connection radius, towards 0 as the
+            // original's did (SPEC §8 B10). With no point yet, keep it too.
+            if (!it.points.empty()) {
+                const int tested = spacingRejections + accepted;
+                const double binding = tested > 0 ? double(spacingRejections) / tested : 0.0;
+                q *= ratio >= 1 || settings.ratioSpacingUpdate ? ratio : std::pow(ratio, binding);
             }
+            spacingRejections = accepted = 0;
+            // Keep cells one to two spacings wide: a collision check then reads the 27 cells
+            // around the dart, never 125 (which points it finds does not depend on the cells).
+            const double spacing = std::sqrt(q);
+            if (spacing < 0.5 * occupied.cell() || spacing > occupied.cell()) {
+                occupied = PointGrid(lo - margin, hi + margin, spacing);
+                for (size_t i = 0; i < it.points.size(); ++i) occupied.insert(it.points[i], int32_t(i));
+            }
+        };
+        // Darts in the box (dart_region box) that miss where the density can be above zero are
+        // rejected whatever they hit, so only their count matters: a geometric draw skips them
+        // (the chance of a hit is boxDarts->hitChance), the checks they pass are still made.
+        const double missLog = boxDarts && boxDarts->hitChance < 1 ? std::log1p(-boxDarts->hitChance) : 0.0;
+        for (int t = -1; int(it.points.size()) < settings.points;) {
+            int next = t + 1;
+            if (missLog < 0) {
+                const double skip = std::floor(std::log1p(-double(rng.uniform())) / missLog);
+                next = skip < double(darts) ? t + 1 + int(skip) : darts;
+            }
+            for (int c = (t + 1) / batch * batch + batch - 1; c <= next && c < darts; c += batch)
+                if (c > t) growthCheck(c);
+            if (next >= darts) break;
+            t = next;
+            const openvdb::Vec3d index = boxDarts ? boxDarts->draw(rng) : region.draw(rng);
             if (density.sample(index) < settings.dartDensity) continue;
             const openvdb::Vec3d w = densityGrid.transform().indexToWorld(index);
             const Vec3 p(w.x(), w.y(), w.z());
@@ -149,14 +202,6 @@ struct IterationBuilder {
             qLast = q;
         }
         it.spacing = std::sqrt(qLast);
-    }
-
-    // A uniform index-space position in the box of the active voxels' centres (dart_region box).
-    openvdb::Vec3d drawInBox(RandomStream& rng) const {
-        const double x = rng.uniformDouble(), y = rng.uniformDouble(), z = rng.uniformDouble();
-        return {activeBox.min().x() + x * (activeBox.max().x() - activeBox.min().x()),
-                activeBox.min().y() + y * (activeBox.max().y() - activeBox.min().y()),
-                activeBox.min().z() + z * (activeBox.max().z() - activeBox.min().z())};
     }
 
     // Pairs within connection_radius x spacing, nearest first (or in index order), at most
@@ -286,6 +331,9 @@ std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr
     graph->settings = settings;
     graph->iterations.resize(size_t(settings.iterations));
     const ActiveRegion region(*volume.grids().density);
+    std::unique_ptr<BoxDarts> boxDarts;
+    if (settings.boxDarts && volume.grids().densityMask)
+        boxDarts = std::make_unique<BoxDarts>(*volume.grids().density, *volume.grids().densityMask);
     std::vector<double> seconds(size_t(settings.iterations) * 3, 0.0);
     // Memory the graph keeps: the cached path depths dominate; while they are solved, each worker
     // also holds one iteration's triangle in double.
@@ -299,7 +347,7 @@ std::shared_ptr<const Graph> createGraph(const Context& context, std::shared_ptr
     Progress progress(context, "graph", uint64_t(settings.iterations) * uint64_t(settings.points + 10));
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, settings.iterations), [&](const tbb::blocked_range<int>& range) {
-            IterationBuilder builder(volume, scene->shading, settings, region);
+            IterationBuilder builder(volume, scene->shading, settings, region, boxDarts.get());
             for (int i = range.begin(); i != range.end(); ++i) {
                 if (progress.cancelled()) return;
                 double* s = &seconds[size_t(i) * 3];

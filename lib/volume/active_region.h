@@ -1,4 +1,4 @@
-// Uniform sampling of the union of a float grid's active voxel cells, shared by create-graph
+// Uniform sampling of the union of a grid's active voxel cells, shared by create-graph
 // (candidate points) and the bake's path-traced probes. Include only where OpenVDB is already
 // included; immutable after construction, so one instance serves every thread.
 #pragma once
@@ -16,10 +16,11 @@ namespace lg {
 // brick (or an active tile) in proportion to its active voxels from a short cumulative table,
 // then one of the brick's active voxels from its value mask, so a draw touches one brick in
 // memory, the one its density lookup reads next.
-class ActiveRegion {
+template <typename GridT>
+class BasicActiveRegion {
 public:
-    explicit ActiveRegion(const openvdb::FloatGrid& grid) {
-        using Leaf = openvdb::FloatTree::LeafNodeType;
+    using Leaf = typename GridT::TreeType::LeafNodeType;
+    explicit BasicActiveRegion(const GridT& grid) {
         for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
             const openvdb::Index count = leaf->getValueMask().countOn();
             if (count == 0) continue;
@@ -36,6 +37,8 @@ public:
         static_assert(Leaf::NUM_VALUES == 512, "8^3 leaves");
     }
     bool empty() const { return blocks_.empty(); }
+    // The number of active voxels (tiles counted by their voxels).
+    double voxels() const { return total_; }
     // A uniform index-space position in the union of the active voxels' cells.
     openvdb::Vec3d draw(RandomStream& rng) const {
         const double u = rng.uniformDouble() * total_;
@@ -58,7 +61,7 @@ public:
 
 private:
     struct Block {
-        const openvdb::FloatTree::LeafNodeType* leaf = nullptr;  // or an active tile:
+        const Leaf* leaf = nullptr;  // or an active tile:
         openvdb::CoordBBox tile;
     };
     void add(const Block& block, double count) {
@@ -67,7 +70,7 @@ private:
         cumulative_.push_back(total_);
     }
     // Offset of the n-th (0-based) active voxel of a leaf.
-    static openvdb::Index nthActive(const openvdb::FloatTree::LeafNodeType& leaf, openvdb::Index n) {
+    static openvdb::Index nthActive(const Leaf& leaf, openvdb::Index n) {
         const auto& mask = leaf.getValueMask();
         for (openvdb::Index w = 0; w < mask.WORD_COUNT; ++w) {
             uint64_t word = mask.template getWord<uint64_t>(w);
@@ -86,5 +89,8 @@ private:
     std::vector<double> cumulative_;
     double total_ = 0;
 };
+
+using ActiveRegion = BasicActiveRegion<openvdb::FloatGrid>;
+using MaskRegion = BasicActiveRegion<openvdb::BoolGrid>;
 
 }  // namespace lg

@@ -70,12 +70,65 @@ def channel_names(path):
 def test_author_scene_lines_run(tmp_path, ibl, name):
     vdb = FIRE if name == "explosion" else PLUME
     line = SCENES[name].format(vdb=vdb, ibl=ibl, out=tmp_path / f"{name}.exr").split()
-    # Repeated flags overwrite (SPEC §1.1): a small image, and fewer iterations except for the
-    # explosion, which keeps its 500 (the count that crashed the original, SPEC §8 B1).
-    line += ["-resWidth", "32", "-resHeight", "18"] + ([] if name == "explosion" else ["-iter", "10"])
+    # Repeated flags overwrite (SPEC §1.1): a small image and fewer iterations; the explosion
+    # keeps 40, still several per worker task, where the original's per-task state aborted
+    # (SPEC §8 B1; its 500 would take minutes with the original's 10^6 darts per graph).
+    line += ["-resWidth", "32", "-resHeight", "18", "-iter", "40" if name == "explosion" else "10"]
     result = run(line)
     assert result.returncode == 0, result.stderr
     assert channel_names(tmp_path / f"{name}.exr") == LEGACY_CHANNELS
+
+
+ORIGINAL = DATA / "original"
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def legacy_layers(path):
+    with OpenEXR.File(str(path), separate_channels=True) as f:
+        ch = {k: v.pixels.astype(np.float64) for k, v in f.channels().items()}
+    out = {"alpha": ch["A"], "beauty": np.stack([ch[c] for c in "RGB"], -1)}
+    for term in ("direct", "scatter", "emission"):
+        if f"{term}.R" in ch:
+            out[term] = np.stack([ch[f"{term}.{c}"] for c in "RGB"], -1)
+    return out
+
+
+@pytest.mark.skipif(not (ORIGINAL / "plume_f050.line").exists(), reason="the original's renders are not available")
+@pytest.mark.parametrize("name, terms", [("plume_f050", ("direct", "scatter")),
+                                         ("fire_f040", ("direct", "scatter", "emission"))])
+def test_published_lines_look_like_the_original(tmp_path, name, terms):
+    """The original's own command lines, as it rendered them (25 iterations, its samples): every
+    term's mean within 5% of the original's and its relative RMSE inside the volume within 10%
+    (15% for multiple scattering), the beauty within 5% (bench/legacy/compare.py measures them)."""
+    args = (ORIGINAL / f"{name}.line").read_text().split()
+    args[args.index("-exrOut") + 1] = str(tmp_path / "ours.exr")
+    result = run(args, cwd=ROOT)
+    assert result.returncode == 0, result.stderr
+    ours, theirs = legacy_layers(tmp_path / "ours.exr"), legacy_layers(ORIGINAL / f"orig_{name}.exr")
+    inside = theirs["alpha"] > 0.01
+    assert abs(ours["alpha"][inside].mean() / theirs["alpha"][inside].mean() - 1) < 0.03
+    for term in ("beauty",) + terms:
+        a, b = ours[term][inside], theirs[term][inside]
+        ratio = a.mean() / b.mean()
+        rmse = np.sqrt(((a - b) ** 2).mean()) / b.mean()
+        assert abs(ratio - 1) <= 0.05, f"{term}: mean x{ratio:.3f}"
+        if term != "beauty":
+            assert rmse <= (0.15 if term == "scatter" else 0.10), f"{term}: in-volume RMSE {rmse:.3f}"
+
+
+def test_print_scene_gives_the_mapped_scene(tmp_path):
+    """--print-scene writes the scene file a line maps to (what a user converts scripts with)."""
+    import json
+    result = run(["-vdbIn", str(PLUME), "-exrOut", str(tmp_path / "x.exr"), "-iter", "7", "-densityScale", "2",
+                  "--print-scene"])
+    assert result.returncode == 0, result.stderr
+    scene = json.loads(result.stdout)
+    assert scene["multiple_scattering"]["graph"]["iterations"] == 7
+    for section in ("render", ):
+        assert scene[section]["quadrature"] == "legacy"
+    assert scene["multiple_scattering"]["graph"]["quadrature"] == "legacy"
+    assert scene["multiple_scattering"]["bake"]["quadrature"] == "legacy"
+    assert not (tmp_path / "x.exr").exists()  # nothing rendered
 
 
 def test_legacy_look_matches_the_mapping(tmp_path):
