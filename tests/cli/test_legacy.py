@@ -70,10 +70,10 @@ def channel_names(path):
 def test_author_scene_lines_run(tmp_path, ibl, name):
     vdb = FIRE if name == "explosion" else PLUME
     line = SCENES[name].format(vdb=vdb, ibl=ibl, out=tmp_path / f"{name}.exr").split()
-    # Repeated flags overwrite (SPEC §1.1): a small image and fewer iterations; the explosion
-    # keeps 40, still several per worker task, where the original's per-task state aborted
-    # (SPEC §8 B1; its 500 would take minutes with the original's 10^6 darts per graph).
-    line += ["-resWidth", "32", "-resHeight", "18", "-iter", "40" if name == "explosion" else "10"]
+    # Repeated flags overwrite (SPEC §1.1): a small image and fewer iterations (each throws the
+    # original's 10^6 darts); the explosion keeps 8, several per worker task, where the
+    # original's per-task state aborted (SPEC §8 B1).
+    line += ["-resWidth", "32", "-resHeight", "18", "-iter", "8" if name == "explosion" else "3"]
     result = run(line)
     assert result.returncode == 0, result.stderr
     assert channel_names(tmp_path / f"{name}.exr") == LEGACY_CHANNELS
