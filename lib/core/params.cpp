@@ -231,4 +231,16 @@ std::string ParamReader::getString(const std::string& name) const {
     return v ? v->text : std::string(s.defaultString);
 }
 
+std::string ParamReader::getChoice(const std::string& name, std::initializer_list<const char*> choices) const {
+    const std::string text = getString(name);
+    std::string expected;
+    size_t i = 0;
+    for (const char* choice : choices) {
+        if (text == choice) return text;
+        expected += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + std::string(choice);
+        ++i;
+    }
+    fail(Status::InvalidArgument, "parameter '" + name + "' is '" + text + "'; expected " + expected);
+}
+
 }  // namespace lg

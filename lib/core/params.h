@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
@@ -73,6 +74,9 @@ public:
     double getFloat(const std::string& name) const;
     Vec3 getFloat3(const std::string& name) const;
     std::string getString(const std::string& name) const;
+    // A string parameter that must be one of `choices`: fails with "parameter 'name' is 'x';
+    // expected a, b or c" otherwise.
+    std::string getChoice(const std::string& name, std::initializer_list<const char*> choices) const;
 
 private:
     const ParamSpec& spec(const std::string& name, ParamType type) const;

@@ -35,22 +35,10 @@ GraphSettings GraphSettings::fromParams(const ParamReader& p) {
     s.scatterDensityMin = float(p.getFloat("scatter_density_min"));
     s.pathCacheMegabytes = p.getInt("path_cache_mb");
     s.pathCutoff = p.getFloat("path_cutoff");
-    const std::string quadrature = p.getString("quadrature");
-    if (quadrature != "unbiased" && quadrature != "legacy")
-        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
-    s.legacyQuadrature = quadrature == "legacy";
-    const std::string order = p.getString("edge_order");
-    if (order != "nearest" && order != "index")
-        fail(Status::InvalidArgument, "parameter 'edge_order' is '" + order + "'; expected nearest or index");
-    s.indexOrderEdges = order == "index";
-    const std::string update = p.getString("spacing_update");
-    if (update != "tempered" && update != "ratio")
-        fail(Status::InvalidArgument, "parameter 'spacing_update' is '" + update + "'; expected tempered or ratio");
-    s.ratioSpacingUpdate = update == "ratio";
-    const std::string darts = p.getString("dart_region");
-    if (darts != "active" && darts != "box")
-        fail(Status::InvalidArgument, "parameter 'dart_region' is '" + darts + "'; expected active or box");
-    s.boxDarts = darts == "box";
+    s.legacyQuadrature = p.getChoice("quadrature", {"unbiased", "legacy"}) == "legacy";
+    s.indexOrderEdges = p.getChoice("edge_order", {"nearest", "index"}) == "index";
+    s.ratioSpacingUpdate = p.getChoice("spacing_update", {"tempered", "ratio"}) == "ratio";
+    s.boxDarts = p.getChoice("dart_region", {"active", "box"}) == "box";
     if (int64_t(s.growthChecks) > int64_t(s.dartsPerPoint) * s.points)
         fail(Status::InvalidArgument, "parameter 'growth_checks' (" + std::to_string(s.growthChecks) +
                                           ") exceeds the darts thrown (darts_per_point x points = " +

@@ -45,10 +45,7 @@ BakeSettings BakeSettings::fromParams(const ParamReader& p) {
     if (cache != "on" && cache != "off")
         fail(Status::InvalidArgument, "parameter 'shadow_cache' is '" + cache + "'; expected on or off");
     s.lightCache.enabled = cache == "on";
-    const std::string quadrature = p.getString("quadrature");
-    if (quadrature != "unbiased" && quadrature != "legacy")
-        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
-    s.legacyQuadrature = quadrature == "legacy";
+    s.legacyQuadrature = p.getChoice("quadrature", {"unbiased", "legacy"}) == "legacy";
     if (s.legacyQuadrature) s.lightCache.enabled = false;
     return s;
 }

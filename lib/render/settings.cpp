@@ -22,10 +22,7 @@ RenderSettings RenderSettings::fromParams(const ParamReader& params) {
     s.lightCache.resolution = int(params.getInt("shadow_cache_resolution"));
     s.lightCache.environmentResolution = int(params.getInt("environment_cache_resolution"));
     s.lightCache.environmentSamples = int(params.getInt("environment_cache_samples"));
-    const std::string quadrature = params.getString("quadrature");
-    if (quadrature != "unbiased" && quadrature != "legacy")
-        fail(Status::InvalidArgument, "parameter 'quadrature' is '" + quadrature + "'; expected unbiased or legacy");
-    s.legacyQuadrature = quadrature == "legacy";
+    s.legacyQuadrature = params.getChoice("quadrature", {"unbiased", "legacy"}) == "legacy";
     if (s.legacyQuadrature) {
         if (s.msBounces > 0)
             fail(Status::InvalidArgument, "parameter 'ms_bounces' is " + std::to_string(s.msBounces) +
