@@ -105,6 +105,10 @@ def test_set_overrides_values(tmp_path):
     ("lights.0.intensity=1e999", "lights[0].intensity: expected a number"),
     ("render.samples=" + "[" * 50000 + "]" * 50000, "nested deeper than 256 levels"),
     ("a." * 300 + "b=1", "more than 256 parts"),
+    ("render.quadrature=fancy", "parameter 'quadrature' is 'fancy'; expected unbiased or legacy"),
+    ("multiple_scattering.graph.dart_region=everywhere", "parameter 'dart_region' is 'everywhere'; expected active or box"),
+    ("shading.scatter_mask_density=0", "scatter_mask_density"),
+    ("lights.0.color_space=ACEScg", "its spaces are 'Linear Rec.709', 'sRGB', 'Raw'"),
 ])
 def test_bad_values_name_the_key(tmp_path, override, fragment):
     scene = write_scene(tmp_path, SMALL_CLOUD)
