@@ -3,8 +3,8 @@
 add_test(NAME write_aces_config
   COMMAND ${LG_VENV_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/write-aces-config.py ${LG_ACES_CONFIG})
 set_tests_properties(write_aces_config PROPERTIES FIXTURES_SETUP aces_config LABELS "color")
-add_test(NAME test_color
+add_test(NAME test_color_aces
   COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(test_color PROPERTIES LABELS "color" TIMEOUT 600
+set_tests_properties(test_color_aces PROPERTIES LABELS "color" TIMEOUT 600
   FIXTURES_REQUIRED "python_binding;aces_config"
   ENVIRONMENT "LG_ACES_CONFIG=${LG_ACES_CONFIG};OCIO=")
