@@ -136,11 +136,11 @@ struct IterationBuilder {
         const Vec3 margin = Vec3(1, 1, 1) * volume.voxelSize();
         PointGrid occupied(lo - margin, hi + margin, spacing0);
         double q = spacing0 * spacing0, qLast = q;
-        const int darts = settings.dartsPerPoint * settings.points;
-        const int batch = darts / settings.growthChecks;
+        const int64_t darts = int64_t(settings.dartsPerPoint) * settings.points;  // up to 10^10
+        const int64_t batch = darts / settings.growthChecks;
         int spacingRejections = 0, accepted = 0;  // in the current batch
         // The growth check at dart t, before that dart is tested (SPEC §3.3 step 3).
-        const auto growthCheck = [&](int t) {
+        const auto growthCheck = [&](int64_t t) {
             const double expected = std::floor(settings.points * std::pow(double(t) / darts, settings.growthPower));
             const double ratio = expected > 0 ? double(it.points.size()) / expected : 1.0;
             // Shrink only as far as the spacing is what turned darts away (the share of
@@ -166,13 +166,13 @@ struct IterationBuilder {
         // rejected whatever they hit, so only their count matters: a geometric draw skips them
         // (the chance of a hit is boxDarts->hitChance), the checks they pass are still made.
         const double missLog = boxDarts && boxDarts->hitChance < 1 ? std::log1p(-boxDarts->hitChance) : 0.0;
-        for (int t = -1; int(it.points.size()) < settings.points;) {
-            int next = t + 1;
+        for (int64_t t = -1; int(it.points.size()) < settings.points;) {
+            int64_t next = t + 1;
             if (missLog < 0) {
                 const double skip = std::floor(std::log1p(-double(rng.uniform())) / missLog);
-                next = skip < double(darts) ? t + 1 + int(skip) : darts;
+                next = skip < double(darts) ? t + 1 + int64_t(skip) : darts;
             }
-            for (int c = (t + 1) / batch * batch + batch - 1; c <= next && c < darts; c += batch)
+            for (int64_t c = (t + 1) / batch * batch + batch - 1; c <= next && c < darts; c += batch)
                 if (c > t) growthCheck(c);
             if (next >= darts) break;
             t = next;
