@@ -313,7 +313,13 @@ void Integrator::State::marchLegacy(Vec3 eye, Vec3 dir, RandomStream& rng, Radia
                 }
                 out.single += weight * singleWeight * incident;
             }
-            if (needs.emission) out.emission += weight * shading.emission(emissionAt(world, index));
+            if (needs.emission) {
+                Rgb w = weight;  // a radiance (emission_model opacity, the original's) weighs by opacity
+                if (!shading.emissionIsRadiance)  // per length: by ∫T ds over the step
+                    for (int c = 0; c < 3; ++c)
+                        w[c] = shading.extinction[c] > 0 ? weight[c] / (shading.extinction[c] * rho) : T[c] * float(h);
+                out.emission += w * shading.emission(emissionAt(world, index));
+            }
             if (multiple) out.multiple += weight * multiple->radiance(multiple->raw(toVdb(world)), rho, toVdb(world), dir);
             T = T * stepT;
             if (T.r * T.r + T.g * T.g + T.b * T.b < cutoff) {

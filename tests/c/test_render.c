@@ -150,6 +150,21 @@ static void emission_matches_closed_form(void** state) {
         assert_memory_equal(only.emission, img.emission, sizeof(float) * 16 * 16 * 3);
         for (i = 0; i < 16 * 16 * 4; ++i) assert_true(only.beauty[i] == 0.0f);
     }
+    /* The original LightGraph's quadrature (legacy mode) integrates the same slab: its samples
+     * stand for the step after them, so the faces are off by a fraction of a step at most. */
+    {
+        lg_params* legacy = test_params();
+        LG_CHECK(lg_params_set_float(legacy, "primary_step", 0.25));
+        LG_CHECK(lg_params_set_int(legacy, "samples", 4));
+        LG_CHECK(lg_params_set_string(legacy, "quadrature", "legacy"));
+        test_render(ctx, hot, top, legacy, &only);
+        assert_close(test_centre_mean(only.emission, 3, 0, 16, 16, 8), expected, 0.02, "legacy red emission");
+        assert_close(test_centre_mean(only.emission, 3, 2, 16, 16, 8), 0.25 * expected, 0.02, "legacy blue emission");
+        LG_CHECK(lg_params_set_int(legacy, "ms_bounces", 2));
+        LG_EXPECT_ERROR(test_render_tile(ctx, hot, top, legacy, &only, 0, 0, 16, 16), LG_ERROR_INVALID_ARGUMENT,
+                        "need quadrature 'unbiased'");
+        lg_params_destroy(legacy);
+    }
     /* The original's model: a radiance weighted by opacity, so a constant colour c gives
      * exactly c (1 - e^{-tau}). */
     {
