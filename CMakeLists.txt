@@ -13,11 +13,21 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # Paths relative to the tree, and no working directory in the key: clones and copies of the tree
+  # elsewhere (CI's clone, pip's build of the Python package, the packaging test) share the cache.
+  set(_lg_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+    ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_lg_ccache})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_lg_ccache})
 endif()
 
 option(LG_BUILD_TESTS "Build the test suite" ON)
+option(LG_BUILD_TOOLS "Build the command-line renderer, the examples and the benchmarks" ON)
+# Set by the Python package's build (bindings/python/pyproject.toml, scikit-build-core).
+option(LG_PYTHON_MODULE "Build the Python binding's extension and install it (component 'python')" OFF)
+if(LG_BUILD_TESTS AND NOT LG_BUILD_TOOLS)
+  message(FATAL_ERROR "LG_BUILD_TESTS needs LG_BUILD_TOOLS: the tests drive the command-line renderer")
+endif()
 set(LG_SANITIZE "" CACHE STRING "Sanitizers for the whole build: '', 'address' (ASan+UBSan) or 'thread'")
 option(LG_FUZZ "Build the libFuzzer harnesses (clang; ASan + UBSan everywhere)" OFF)
 if(LG_FUZZ)
@@ -109,8 +119,13 @@ if(NOT LG_FUZZ)  # clang links the sanitizer runtimes into the fuzzer executable
   target_link_options(lightgraph PRIVATE "LINKER:--no-undefined")
 endif()
 
-add_subdirectory(examples)
-add_subdirectory(bench)
+if(LG_BUILD_TOOLS)
+  add_subdirectory(examples)
+  add_subdirectory(bench)
+endif()
+if(LG_PYTHON_MODULE)
+  add_subdirectory(bindings/python)
+endif()
 if(LG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -10,7 +10,7 @@ DEBIAN_PACKAGES=(
   libopenvdb-dev libopenvdb-tools libtbb-dev libblosc-dev libboost-iostreams-dev zlib1g-dev
   libopenimageio-dev openimageio-tools libopencolorio-dev libopenexr-dev libimath-dev
   libcmocka-dev abigail-tools libcli11-dev nlohmann-json3-dev
-  python3-venv
+  python3-venv python3-dev
   libclang-dev
 )
 

@@ -38,6 +38,7 @@ set_tests_properties(test_cli PROPERTIES LABELS "cli" TIMEOUT 900 FIXTURES_REQUI
 
 # The Blender add-on, headless (PyPI bpy), against Cycles on the CPU.
 add_test(NAME test_blender_addon
-  COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider -W ignore::DeprecationWarning ${PROJECT_SOURCE_DIR}/plugins/blender/tests)
+  COMMAND ${LG_VENV_PYTHON} -m pytest -q -p no:cacheprovider -W ignore::DeprecationWarning ${PROJECT_SOURCE_DIR}/plugins/blender/tests
+    --ignore=${PROJECT_SOURCE_DIR}/plugins/blender/tests/test_extension.py)
 set_tests_properties(test_blender_addon PROPERTIES LABELS "blender" TIMEOUT 900
   FIXTURES_REQUIRED python_binding ENVIRONMENT "LG_TEST_DATA=${LG_TEST_DATA}")

@@ -1,45 +1,24 @@
-"""cffi builder of `lightgraph._ffi`, in API (out-of-line) mode.
+"""Writes the C source of `lightgraph._ffi`, the binding's cffi extension in API (out-of-line) mode.
 
-The declarations are taken from `include/lightgraph.h` itself, and the generated extension
+The declarations are taken from `include/lightgraph.h` itself, and the generated source
 #includes that same header, so the C compiler checks every declaration cffi uses against the
 real one: a binding that disagrees with the library does not build.
 
-Where the library is found, in order: $LIGHTGRAPH_DIR (an install prefix with include/ and
-lib/), `pkg-config lightgraph`, then the source tree this package sits in (include/ and the
-CMake build directory $LIGHTGRAPH_BUILD_DIR, default build/).
+CMake runs this (bindings/python/CMakeLists.txt, during `pip install`) and compiles the result:
+
+    python lightgraph_build.py --header include/lightgraph.h --emit lightgraph_ffi.c
 """
-import os
+import argparse
 import re
-import shlex
-import subprocess
 from pathlib import Path
 
 from cffi import FFI
 
-HERE = Path(__file__).resolve().parent
-TREE = HERE.parent.parent
-
-
-def _pkg_config(*args):
-    try:
-        out = subprocess.run(["pkg-config", *args, "lightgraph"], check=True, capture_output=True, text=True)
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    return shlex.split(out.stdout)
-
-
-def locate_library():
-    """(include_dirs, library_dirs) of liblightgraph."""
-    prefix = os.environ.get("LIGHTGRAPH_DIR")
-    if prefix:
-        prefix = Path(prefix)
-        libdirs = [d for d in (prefix / "lib", prefix / "lib64") if d.is_dir()]
-        return [str(prefix / "include")], [str(d) for d in libdirs] or [str(prefix / "lib")]
-    cflags, libs = _pkg_config("--cflags"), _pkg_config("--libs")
-    if cflags is not None and libs is not None:
-        return [f[2:] for f in cflags if f.startswith("-I")], [f[2:] for f in libs if f.startswith("-L")]
-    build = Path(os.environ.get("LIGHTGRAPH_BUILD_DIR", TREE / "build"))
-    return [str(TREE / "include")], [str(build)]
+# The Python functions the library calls back (lightgraph.context).
+CALLBACKS = """
+extern "Python" void lg_py_log(void* user, int32_t level, const char* message);
+extern "Python" int32_t lg_py_progress(void* user, const char* stage, double fraction);
+"""
 
 
 def header_declarations(header_text):
@@ -66,27 +45,22 @@ def header_declarations(header_text):
     return "\n".join(lines)
 
 
-CALLBACKS = """
-extern "Python" void lg_py_log(void* user, int32_t level, const char* message);
-extern "Python" int32_t lg_py_progress(void* user, const char* stage, double fraction);
-"""
+def make_builder(header: Path) -> FFI:
+    builder = FFI()
+    builder.cdef(header_declarations(header.read_text()) + CALLBACKS)
+    builder.set_source("lightgraph._ffi", "#include <lightgraph.h>")
+    return builder
 
-include_dirs, library_dirs = locate_library()
-header = next((Path(d) / "lightgraph.h" for d in include_dirs if (Path(d) / "lightgraph.h").is_file()), None)
-if header is None:
-    raise RuntimeError(f"lightgraph.h not found in {include_dirs}: build the library first or set LIGHTGRAPH_DIR")
 
-ffibuilder = FFI()
-ffibuilder.cdef(header_declarations(header.read_text()) + CALLBACKS)
-ffibuilder.set_source(
-    "lightgraph._ffi",
-    "#include <lightgraph.h>",
-    include_dirs=include_dirs,
-    library_dirs=library_dirs,
-    libraries=["lightgraph"],
-    # The extension finds the library where it was built against, without LD_LIBRARY_PATH.
-    runtime_library_dirs=library_dirs,
-)
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--header", type=Path, required=True, help="lightgraph.h")
+    parser.add_argument("--emit", type=Path, required=True, help="the C file to write")
+    args = parser.parse_args()
+    if not args.header.is_file():
+        parser.error(f"{args.header}: no such header")
+    make_builder(args.header).emit_c_code(str(args.emit))
+
 
 if __name__ == "__main__":
-    ffibuilder.compile(verbose=True)
+    main()
