@@ -1,6 +1,8 @@
 """Fixtures of the binding tests: the reference scene of tests/bindings/reference_render.c,
 built through the binding, and that program's raw output."""
 import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -38,12 +40,42 @@ def lattice():
     return np.stack([-0.8 + 0.4 * i, -0.8 + 0.4 * j, -0.8 + 0.4 * k], axis=-1).reshape(-1, 3)
 
 
+TREE = Path(__file__).resolve().parents[3]
+
+
+def loaded_library():
+    """The liblightgraph this process loaded through the binding (a wheel's, a build tree's)."""
+    import lightgraph._ffi  # noqa: F401  (loads the library)
+
+    maps = Path("/proc/self/maps").read_text().splitlines()
+    paths = {line.split()[-1] for line in maps if "liblightgraph.so" in line}
+    assert len(paths) == 1, paths
+    return Path(paths.pop())
+
+
+def build_c_reference(directory):
+    """reference_render.c compiled against the library the binding loaded, and run: what ctest
+    gives as LG_BINDING_REFERENCE when the tests run outside it (`pytest` after a pip install)."""
+    source, include = TREE / "tests" / "bindings" / "reference_render.c", TREE / "include"
+    compiler = shutil.which(os.environ.get("CC", "cc"))
+    if not source.is_file() or compiler is None:
+        pytest.skip("the C reference needs LG_BINDING_REFERENCE (ctest), or the source tree and a C compiler")
+    library = loaded_library()
+    program, output = directory / "reference_render", directory / "binding_reference.bin"
+    subprocess.run([compiler, "-std=c99", "-O1", f"-I{include}", str(source), str(library), "-o", str(program),
+                    f"-Wl,-rpath,{library.parent}"], check=True)
+    subprocess.run([str(program), str(output)], check=True, capture_output=True)
+    return output
+
+
 @pytest.fixture(scope="session")
-def c_reference():
+def c_reference(tmp_path_factory):
     """The C program's beauty, single, multiple and lattice samples."""
     path = os.environ.get("LG_BINDING_REFERENCE")
-    if not path or not Path(path).is_file():
-        pytest.fail("LG_BINDING_REFERENCE must name reference_render's output (run through ctest)")
+    if path and not Path(path).is_file():
+        pytest.fail(f"LG_BINDING_REFERENCE={path}: no such file")
+    if not path:
+        path = build_c_reference(tmp_path_factory.mktemp("c_reference"))
     raw = np.fromfile(path, dtype="<f4")
     sizes = [HEIGHT * WIDTH * 4, HEIGHT * WIDTH * 3, HEIGHT * WIDTH * 3, 125 * 3]
     assert raw.size == sum(sizes)

@@ -9,8 +9,8 @@ import pytest
 import lightgraph as lg
 from conftest import data_file
 
+distributed = pytest.importorskip("distributed", reason="lightgraph.farm runs on Dask's distributed (extra 'farm')")
 farm = pytest.importorskip("lightgraph.farm")
-distributed = pytest.importorskip("distributed")
 
 
 @pytest.fixture(scope="module")
