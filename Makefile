@@ -3,6 +3,8 @@ BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 PREFIX ?= /usr/local
 CMAKE_FLAGS ?=
+# ctest runs tests side by side (no test asserts wall-clock time; fixtures keep their order).
+CTEST_JOBS ?= $(shell nproc)
 
 .PHONY: all deps configure build demo test install bench bench-trade test-asan test-tsan fuzz clean
 
@@ -23,7 +25,7 @@ demo: deps build
 	$(BUILD_DIR)/examples/lightgraph demo -o demo.exr --preview demo.png
 
 test: deps build
-	ctest --test-dir $(BUILD_DIR) --output-on-failure
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(CTEST_JOBS)
 
 install: build
 	cmake --install $(BUILD_DIR)

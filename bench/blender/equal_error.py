@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT / "plugins" / "blender" / "tests"))
 import bpy  # noqa: E402
 
 import lightgraph_blender as addon  # noqa: E402
-import test_addon as scene_setup  # noqa: E402  (the tests' scene: plume, sun, sky, camera)
+import scene as scene_setup  # noqa: E402  (the tests' scene: plume, sun, sky, camera)
 
 
 def rel_rmse(a, b, mask):

@@ -285,19 +285,21 @@ lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity, size_
         require(rgb_out, "rgb_out");
         if (position_stride < 3 || rgb_stride < 3)
             lg::fail(Status::InvalidArgument, "strides must be at least 3 floats");
-        const lg::MsgQuantity q = quantityOf(quantity);
         const lg::MsgSampler sampler(*msg->msg);
-        for (size_t k = 0; k < count; ++k) {
+        const auto positionAt = [&](size_t k) {
             const float* p = positions + int64_t(k) * position_stride;
             const double x[3] = {p[0], p[1], p[2]};
             if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2])))  // named only on failure
                 checkFinite(x, ("positions[" + std::to_string(k) + "]").c_str());
-            const lg::Rgb v = sampler.lookup({x[0], x[1], x[2]}, q);
+            return openvdb::Vec3d(x[0], x[1], x[2]);
+        };
+        const auto storeAt = [&](size_t k, const lg::Rgb& v) {
             float* o = rgb_out + int64_t(k) * rgb_stride;
             o[0] = v.r;
             o[1] = v.g;
             o[2] = v.b;
-        }
+        };
+        sampler.lookupBatch(count, quantityOf(quantity), positionAt, storeAt);
     });
 }
 

@@ -2,6 +2,7 @@
 // the grid is built or sampled: it pulls in OpenVDB.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
 
@@ -64,7 +65,8 @@ class MsgSampler {
 public:
     explicit MsgSampler(const Msg& msg)
         : msg_(msg), grid_(*msg.grid().grid), dense_(msg.grid().dense()), inverseVoxel_(1.0 / msg.voxelSize()),
-          density_(*msg.scene().volume->grids().density), densityMap_(*msg.scene().volume->grids().density),
+          density_(*msg.scene().volume->grids().density),
+          densityTree_(msg.scene().volume->grids().density->constTree()), densityMap_(*msg.scene().volume->grids().density),
           response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {
         const Phase& phase = msg.scene().shading.phase;
         if (msg.grid().flux && !phase.isotropic()) {
@@ -124,19 +126,53 @@ public:
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
         const Rgb m = raw(world);
         if (quantity == MsgQuantity::Raw) return m;
+        return fromDensity(m, density_.sample(densityMap_.position(toVec3(world))), quantity);
+    }
+
+    // lookup() at points 0..count-1 (positionAt(k), a world point; storeAt(k, value)), with the
+    // same values. Quantities that read the density find and prefetch the density bricks of a
+    // block of points before interpolating any (TrilinearSampler::prefetch): hosts' points may
+    // come in any order, and one at a time each would wait for its brick in turn.
+    template <typename PositionAt, typename StoreAt>
+    void lookupBatch(size_t count, MsgQuantity quantity, PositionAt positionAt, StoreAt storeAt) const {
+        if (quantity == MsgQuantity::Raw) {
+            for (size_t k = 0; k < count; ++k) storeAt(k, raw(positionAt(k)));
+            return;
+        }
+        constexpr size_t kBlock = 16;
+        openvdb::Vec3d world[kBlock], index[kBlock];
+        openvdb::Coord ijk[kBlock];
+        const openvdb::FloatTree::LeafNodeType* leaf[kBlock];
+        for (size_t first = 0; first < count; first += kBlock) {
+            const size_t n = std::min(kBlock, count - first);
+            for (size_t i = 0; i < n; ++i) {
+                world[i] = positionAt(first + i);
+                index[i] = densityMap_.position(toVec3(world[i]));
+                ijk[i] = openvdb::Coord::floor(index[i]);
+                leaf[i] = GridSampler::prefetch(densityTree_, ijk[i]);
+            }
+            for (size_t i = 0; i < n; ++i)
+                storeAt(first + i, fromDensity(raw(world[i]), density_.sampleFound(leaf[i], ijk[i], index[i]), quantity));
+        }
+    }
+
+private:
+    static Vec3 toVec3(const openvdb::Vec3d& v) { return Vec3(v.x(), v.y(), v.z()); }
+    // RADIANCE or EMISSION from the raw value and the raw density at the point.
+    Rgb fromDensity(Rgb m, float rawDensity, MsgQuantity quantity) const {
         const Shading& s = msg_.scene().shading;
-        const float rho = s.primaryDensity(density_.sample(densityMap_.position(Vec3(world.x(), world.y(), world.z()))));
+        const float rho = s.primaryDensity(rawDensity);
         const Rgb source = radiance(m, rho);
         if (quantity == MsgQuantity::Radiance) return source;
         return source * s.extinction * rho;  // emission coefficient per world length
     }
 
-private:
     const Msg& msg_;
     TrilinearSampler<openvdb::Vec3SGrid> grid_;
     const Lattice<Rgb>* dense_;  // null: the tree
     double inverseVoxel_;
     GridSampler density_;
+    const openvdb::FloatTree& densityTree_;
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
     float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup

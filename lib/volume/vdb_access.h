@@ -54,28 +54,55 @@ template <typename GridT>
 class TrilinearSampler {
 public:
     using Value = typename GridT::ValueType;
+    using Leaf = typename GridT::TreeType::LeafNodeType;
     explicit TrilinearSampler(const GridT& grid) : accessor_(grid.getConstAccessor()) {}
+
+    // Whether the stencil of the voxel ijk stays inside its leaf brick (the fast path).
+    static bool stencilInBrick(const openvdb::Coord& ijk) {
+        constexpr int kMask = int(Leaf::DIM) - 1;
+        return (ijk.x() & kMask) != kMask && (ijk.y() & kMask) != kMask && (ijk.z() & kMask) != kMask;
+    }
 
     Value sample(const openvdb::Vec3d& u) const {
         const openvdb::Coord ijk = openvdb::Coord::floor(u);
-        using Leaf = typename GridT::TreeType::LeafNodeType;
-        constexpr int kMask = int(Leaf::DIM) - 1;
-        if ((ijk.x() & kMask) != kMask && (ijk.y() & kMask) != kMask && (ijk.z() & kMask) != kMask) {
-            if (const auto* leaf = accessor_.probeConstLeaf(ijk)) {
-                const Value* v = leaf->buffer().data();
-                const openvdb::Index o = Leaf::coordToOffset(ijk);
-                constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
-                const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
-                const auto lerp = [](const Value& a, const Value& b, float t) { return a + (b - a) * t; };
-                const Value c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
-                const Value c10 = lerp(v[o + dx], v[o + dx + dz], fz);
-                const Value c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
-                return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
-            }
-            // No brick there: the stencil lies in a tile or the background, of one value.
-            return accessor_.getValue(ijk);
+        return sampleFound(stencilInBrick(ijk) ? accessor_.probeConstLeaf(ijk) : nullptr, ijk, u);
+    }
+    // The same with the brick already found (prefetch below), ijk = floor(u).
+    Value sampleFound(const Leaf* leaf, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
+        return stencilInBrick(ijk) ? sampleBrick(leaf, ijk, u) : openvdb::tools::BoxSampler::sample(accessor_, u);
+    }
+
+    // The same value for a stencil inside one brick, given that brick (null where there is none:
+    // the stencil then lies in a tile or the background, of one value).
+    Value sampleBrick(const Leaf* leaf, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
+        if (!leaf) return accessor_.getValue(ijk);
+        const Value* v = leaf->buffer().data();
+        const openvdb::Index o = Leaf::coordToOffset(ijk);
+        constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
+        const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
+        const auto lerp = [](const Value& a, const Value& b, float t) { return a + (b - a) * t; };
+        const Value c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
+        const Value c10 = lerp(v[o + dx], v[o + dx + dz], fz);
+        const Value c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
+        return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
+    }
+
+    // Starts loading the stencil of u into the cache and returns its brick (null: no brick, or a
+    // stencil across bricks), for sampleBrick a little later: a batch of random points finds
+    // and prefetches all its bricks first, so their cache misses overlap instead of queueing.
+    // The tree is walked without the accessor, whose cache would chain every walk to the last.
+    static const Leaf* prefetch(const typename GridT::TreeType& tree, const openvdb::Coord& ijk) {
+        if (!stencilInBrick(ijk)) return nullptr;
+        const Leaf* leaf = tree.probeConstLeaf(ijk);
+        if (leaf) {
+            const Value* v = leaf->buffer().data() + Leaf::coordToOffset(ijk);
+            constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM;
+            __builtin_prefetch(v);
+            __builtin_prefetch(v + dy);
+            __builtin_prefetch(v + dx);
+            __builtin_prefetch(v + dx + dy);
         }
-        return openvdb::tools::BoxSampler::sample(accessor_, u);
+        return leaf;
     }
 
 private:

@@ -292,6 +292,10 @@ static void batched_lookup_equals_scalar(void** state) {
         bad[1] = 0;
         LG_EXPECT_ERROR(lg_msg_sample(msg, 7, bad, out), LG_ERROR_INVALID_ARGUMENT, "quantity");
         LG_EXPECT_ERROR(lg_msg_sample_batch(msg, LG_MSG_RAW, 2, xyz, 2, rgb, 3), LG_ERROR_INVALID_ARGUMENT, "strides");
+        /* A bad point inside a block of the batched density lookups is named by its index. */
+        xyz[3 * 21 + 2] = INFINITY;
+        for (q = LG_MSG_RAW; q <= LG_MSG_EMISSION; ++q)
+            LG_EXPECT_ERROR(lg_msg_sample_batch(msg, q, 40, xyz, 3, rgb, 3), LG_ERROR_INVALID_ARGUMENT, "positions[21]");
     }
 }
 
