@@ -73,6 +73,7 @@ add_library(lightgraph_objects OBJECT
   lib/core/params.cpp
   lib/core/registry.cpp
   lib/volume/volume.cpp
+  lib/volume/dense_grid.cpp
   lib/volume/vdb_layout.cpp
   lib/volume/procedural.cpp
   lib/scene/camera.cpp

@@ -502,7 +502,10 @@ typedef int32_t lg_msg_quantity;
 #define LG_MSG_RADIANCE 1
 #define LG_MSG_EMISSION 2
 
-/* Looks up one world point. Thread-safe. */
+/* Looks up one world point. Thread-safe. The first lookup of an MSG makes dense copies of its
+ * grid and (RADIANCE, EMISSION) of the volume's density over its box, at most 48 MB and 16 MB
+ * (larger ones are read from their trees), kept while the MSG and the volume live: lookups in
+ * any order then cost a few loads each. */
 LG_API lg_status lg_msg_sample(const lg_msg* msg, lg_msg_quantity quantity, const double position[3],
                                float rgb_out[3]);
 /* Looks up `count` points: point k is positions[k*position_stride .. +2], its RGB goes to

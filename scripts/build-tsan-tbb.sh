@@ -23,8 +23,15 @@ trap 'rm -rf "$work"' EXIT
 curl -fsSL --retry 3 "http://deb.debian.org/debian/pool/main/o/onetbb/onetbb_${version}.orig.tar.xz" -o "$work/src.tar.xz"
 echo "$sha256  $work/src.tar.xz" | sha256sum -c --quiet -
 tar -xf "$work/src.tar.xz" -C "$work"
+# Through ccache when there is one, keyed on paths relative to the scratch directory, so that a
+# clean clone (CI) rebuilds from the cache rather than from scratch.
+launcher=()
+if command -v ccache > /dev/null; then
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$work" CCACHE_NOHASHDIR=1
+fi
 cmake -S "$work/oneTBB-$version" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTBB_SANITIZE=thread -DTBB_TEST=OFF -DTBB_EXAMPLES=OFF -DTBB_STRICT=OFF -DTBBMALLOC_BUILD=OFF \
-  -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib > /dev/null
+  "${launcher[@]}" -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib > /dev/null
 cmake --build "$work/build"
 cmake --install "$work/build" > /dev/null

@@ -268,7 +268,7 @@ lg_status lg_msg_sample(const lg_msg* msg, lg_msg_quantity quantity, const doubl
         require(position, "position");
         require(rgb_out, "rgb_out");
         checkFinite(position, "position");
-        const lg::MsgSampler sampler(*msg->msg);
+        const lg::MsgSampler sampler(*msg->msg, lg::LookupOrder::Any);
         const lg::Rgb v = sampler.lookup({position[0], position[1], position[2]}, quantityOf(quantity));
         rgb_out[0] = v.r;
         rgb_out[1] = v.g;
@@ -285,7 +285,7 @@ lg_status lg_msg_sample_batch(const lg_msg* msg, lg_msg_quantity quantity, size_
         require(rgb_out, "rgb_out");
         if (position_stride < 3 || rgb_stride < 3)
             lg::fail(Status::InvalidArgument, "strides must be at least 3 floats");
-        const lg::MsgSampler sampler(*msg->msg);
+        const lg::MsgSampler sampler(*msg->msg, lg::LookupOrder::Any);
         const auto positionAt = [&](size_t k) {
             const float* p = positions + int64_t(k) * position_stride;
             const double x[3] = {p[0], p[1], p[2]};

@@ -60,12 +60,18 @@ private:
     mutable std::unique_ptr<Lattice<Rgb>> dense_;
 };
 
+// How the points of a sampler's lookups come: along rays (the renderer), or in any order
+// (hosts' lookups), for which the density is read from its dense copy, made on first use
+// (VolumeGrids::denseDensity): the values are the same either way, bit for bit.
+enum class LookupOrder { Rays, Any };
+
 // Lookups of an MSG at world points, in any MsgQuantity. One instance per thread.
 class MsgSampler {
 public:
-    explicit MsgSampler(const Msg& msg)
+    explicit MsgSampler(const Msg& msg, LookupOrder order = LookupOrder::Rays)
         : msg_(msg), grid_(*msg.grid().grid), dense_(msg.grid().dense()), inverseVoxel_(1.0 / msg.voxelSize()),
           density_(*msg.scene().volume->grids().density),
+          denseDensity_(order == LookupOrder::Any ? msg.scene().volume->grids().denseDensity() : nullptr),
           densityTree_(msg.scene().volume->grids().density->constTree()), densityMap_(*msg.scene().volume->grids().density),
           response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {
         const Phase& phase = msg.scene().shading.phase;
@@ -126,13 +132,16 @@ public:
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
         const Rgb m = raw(world);
         if (quantity == MsgQuantity::Raw) return m;
-        return fromDensity(m, density_.sample(densityMap_.position(toVec3(world))), quantity);
+        const openvdb::Vec3d index = densityMap_.position(toVec3(world));
+        if (!denseDensity_) return fromDensity(m, density_.sample(index), quantity);
+        const openvdb::Coord ijk = openvdb::Coord::floor(index);
+        return fromDensity(m, denseDensity_->sample(denseDensity_->prefetch(ijk), ijk, index), quantity);
     }
 
     // lookup() at points 0..count-1 (positionAt(k), a world point; storeAt(k, value)), with the
-    // same values. Quantities that read the density find and prefetch the density bricks of a
-    // block of points before interpolating any (TrilinearSampler::prefetch): hosts' points may
-    // come in any order, and one at a time each would wait for its brick in turn.
+    // same values. Quantities that read the density find and prefetch the density stencils of a
+    // block of points before interpolating any (in the dense copy, else the tree's bricks):
+    // hosts' points may come in any order, and one at a time each would wait for its own.
     template <typename PositionAt, typename StoreAt>
     void lookupBatch(size_t count, MsgQuantity quantity, PositionAt positionAt, StoreAt storeAt) const {
         if (quantity == MsgQuantity::Raw) {
@@ -142,17 +151,24 @@ public:
         constexpr size_t kBlock = 16;
         openvdb::Vec3d world[kBlock], index[kBlock];
         openvdb::Coord ijk[kBlock];
-        const openvdb::FloatTree::LeafNodeType* leaf[kBlock];
+        const float* stencil[kBlock];  // into the dense density
+        const openvdb::FloatTree::LeafNodeType* leaf[kBlock];  // without it
         for (size_t first = 0; first < count; first += kBlock) {
             const size_t n = std::min(kBlock, count - first);
             for (size_t i = 0; i < n; ++i) {
                 world[i] = positionAt(first + i);
                 index[i] = densityMap_.position(toVec3(world[i]));
                 ijk[i] = openvdb::Coord::floor(index[i]);
-                leaf[i] = GridSampler::prefetch(densityTree_, ijk[i]);
+                if (denseDensity_)
+                    stencil[i] = denseDensity_->prefetch(ijk[i]);
+                else
+                    leaf[i] = GridSampler::prefetch(densityTree_, ijk[i]);
             }
-            for (size_t i = 0; i < n; ++i)
-                storeAt(first + i, fromDensity(raw(world[i]), density_.sampleFound(leaf[i], ijk[i], index[i]), quantity));
+            for (size_t i = 0; i < n; ++i) {
+                const float rawDensity = denseDensity_ ? denseDensity_->sample(stencil[i], ijk[i], index[i])
+                                                       : density_.sampleFound(leaf[i], ijk[i], index[i]);
+                storeAt(first + i, fromDensity(raw(world[i]), rawDensity, quantity));
+            }
         }
     }
 
@@ -172,6 +188,7 @@ private:
     const Lattice<Rgb>* dense_;  // null: the tree
     double inverseVoxel_;
     GridSampler density_;
+    const DenseFloatGrid* denseDensity_;  // null: the tree
     const openvdb::FloatTree& densityTree_;
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;

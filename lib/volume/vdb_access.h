@@ -4,6 +4,8 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
@@ -18,6 +20,8 @@ namespace lg {
 // Spans are produced at leaf-brick level (8^3 voxels).
 using SpanIntersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, 0>;
 
+class DenseFloatGrid;
+
 struct VolumeGrids {
     openvdb::FloatGrid::Ptr density;       // never null
     openvdb::FloatGrid::Ptr emission;      // null when the volume has no emission
@@ -27,6 +31,16 @@ struct VolumeGrids {
     openvdb::BoolGrid::Ptr densityMask, renderMask;
     std::unique_ptr<SpanIntersector> densitySpans, renderSpans;  // shallow-copied per thread
     std::unique_ptr<BrickMajorant> majorant;  // bound of the raw density for adaptive steps; may be empty
+
+    // The density as a dense array (DenseFloatGrid), made on first use by lookups at points in no
+    // particular order (hosts' MSG lookups), where every point would walk the tree; null when
+    // its box holds more than kMaxDenseDensityVoxels. Rays walk the tree: they are coherent.
+    static constexpr double kMaxDenseDensityVoxels = 4 << 20;  // 16 MB of floats
+    const DenseFloatGrid* denseDensity() const;
+
+private:
+    mutable std::once_flag denseOnce_;
+    mutable std::unique_ptr<DenseFloatGrid> dense_;
 };
 
 // Walks one ray through the spans of a mask. World distance t maps to the index position
@@ -110,5 +124,55 @@ private:
 };
 
 using GridSampler = TrilinearSampler<openvdb::FloatGrid>;
+
+// A float grid's values as a dense array over the box of its bricks and active tiles, with a
+// voxel of background around it: trilinear lookups by index arithmetic instead of a tree walk,
+// and the same values as GridSampler bit for bit (the same brick test picks the same
+// arithmetic: a stencil inside one brick lerps in float, one across bricks as BoxSampler does).
+class DenseFloatGrid {
+public:
+    // Null when the box holds more than maxVoxels.
+    static std::unique_ptr<DenseFloatGrid> make(const openvdb::FloatGrid& grid, double maxVoxels);
+
+    // The stencil's first value (null: the stencil leaves the box, where all is background),
+    // with its four cache lines requested: find the stencils of a batch first, then sample.
+    const float* prefetch(const openvdb::Coord& ijk) const {
+        const int x = ijk.x() - lo_.x(), y = ijk.y() - lo_.y(), z = ijk.z() - lo_.z();
+        if (unsigned(x) >= unsigned(nx_ - 1) || unsigned(y) >= unsigned(ny_ - 1) || unsigned(z) >= unsigned(nz_ - 1))
+            return nullptr;
+        const float* v = &values_[(size_t(x) * ny_ + size_t(y)) * nz_ + size_t(z)];
+        __builtin_prefetch(v);
+        __builtin_prefetch(v + nz_);
+        __builtin_prefetch(v + dx_);
+        __builtin_prefetch(v + dx_ + nz_);
+        return v;
+    }
+
+    // The trilinear value at index position u, ijk = floor(u), v = prefetch(ijk).
+    float sample(const float* v, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
+        if (!v) return background_;
+        const size_t dy = nz_, dx = dx_, dz = 1;
+        if (GridSampler::stencilInBrick(ijk)) {  // GridSampler::sampleBrick's arithmetic
+            const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
+            const auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+            const float c00 = lerp(v[0], v[dz], fz), c01 = lerp(v[dy], v[dy + dz], fz);
+            const float c10 = lerp(v[dx], v[dx + dz], fz), c11 = lerp(v[dx + dy], v[dx + dy + dz], fz);
+            return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
+        }
+        float data[2][2][2];  // BoxSampler's, weights in double
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j)
+                for (int k = 0; k < 2; ++k) data[i][j][k] = v[i * dx + j * dy + k * dz];
+        return openvdb::tools::BoxSampler::trilinearInterpolation(data, u - openvdb::Vec3d(ijk.x(), ijk.y(), ijk.z()));
+    }
+
+    size_t bytes() const { return values_.size() * sizeof(float); }
+
+private:
+    openvdb::Coord lo_;
+    size_t nx_ = 0, ny_ = 0, nz_ = 0, dx_ = 0;  // z fastest, as in a brick
+    float background_ = 0;
+    std::vector<float> values_;
+};
 
 }  // namespace lg

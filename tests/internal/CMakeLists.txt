@@ -26,3 +26,11 @@ function(lg_header_test name)
 endfunction()
 lg_header_test(test_density_response)  # the calibration's density response
 lg_header_test(test_phase)  # the phase function: normalisation, mean cosine, sampling against evaluation
+
+# The dense density of hosts' MSG lookups against the tree sampler (links OpenVDB).
+add_executable(test_dense_density test_dense_density.cpp ${PROJECT_SOURCE_DIR}/lib/volume/dense_grid.cpp)
+target_include_directories(test_dense_density PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_dense_density PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
+target_compile_options(test_dense_density PRIVATE ${LG_WARNINGS})
+add_test(NAME test_dense_density COMMAND test_dense_density)
+set_tests_properties(test_dense_density PROPERTIES LABELS "c" TIMEOUT 300)
