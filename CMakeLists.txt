@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(LightGraph VERSION 0.3.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
+project(LightGraph VERSION 0.4.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
         LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -48,7 +48,7 @@ extern "C" {
  * ========================================================================================== */
 
 #define LG_VERSION_MAJOR 0
-#define LG_VERSION_MINOR 3
+#define LG_VERSION_MINOR 4
 #define LG_VERSION_PATCH 0
 /* Encoded as MAJOR*10000 + MINOR*100 + PATCH. */
 #define LG_VERSION_NUMBER (LG_VERSION_MAJOR * 10000 + LG_VERSION_MINOR * 100 + LG_VERSION_PATCH)
@@ -522,6 +522,15 @@ LG_API lg_status lg_msg_write(const lg_msg* msg, const char* path);
  * vec3 attribute "ms" is the grid (e.g. Cycles), and that lg_msg_read and lg_volume_open read.
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_INVALID_ARGUMENT (NULL, a volume grid named "ms"). Since 0.1. */
 LG_API lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path);
+/* Writes the MSG like lg_msg_write_with_volume plus a vec3 grid "ms_emission": LG_MSG_EMISSION
+ * at the centre of each active voxel of the density, on the density's transform (per world
+ * length, in the volume's world units). A host whose shader takes that one attribute as volume
+ * emission per unit length, on camera rays only, shows lg_render_tile's multiple scattering
+ * without rebuilding the density mask and response itself (with an anisotropic phase, times the
+ * directional factor of docs/multiple-scattering.md, which depends on the view). One thread.
+ * @return LG_OK; LG_ERROR_IO; LG_ERROR_INVALID_ARGUMENT (NULL, a volume grid named "ms",
+ * "ms_flux" or "ms_emission"). Since 0.4. */
+LG_API lg_status lg_msg_write_with_emission(const lg_msg* msg, const char* path);
 /* Reads an MSG written by lg_msg_write for `scene` (a scene over the same volume).
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_FORMAT (not VDB, corrupt, wrong grid type, no
  *   LightGraph metadata); LG_ERROR_NOT_FOUND (no "ms" grid); LG_ERROR_INVALID_ARGUMENT (baked for

@@ -315,7 +315,15 @@ lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path) {
     return guard(__func__, [&] {
         require(msg, "msg");
         require(path, "path");
-        lg::writeMsg(*msg->msg, path, /*withVolume=*/true);
+        lg::writeMsg(*msg->msg, path, lg::MsgFile::WithVolume);
+    });
+}
+
+lg_status lg_msg_write_with_emission(const lg_msg* msg, const char* path) {
+    return guard(__func__, [&] {
+        require(msg, "msg");
+        require(path, "path");
+        lg::writeMsg(*msg->msg, path, lg::MsgFile::WithEmission);
     });
 }
 

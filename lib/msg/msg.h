@@ -101,9 +101,12 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
 std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_ptr<const Scene> scene,
                                            std::vector<VertexLight> vertices, const BakeSettings& settings);
 
-// Writes the MSG as a vec3 grid "ms" with metadata; with `withVolume`, the volume's density and
-// emission grids too. Throws Io.
-void writeMsg(const Msg& msg, const std::string& path, bool withVolume = false);
+// What a file of writeMsg holds besides the MSG (the vec3 grid "ms", its metadata and, with an
+// anisotropic phase, "ms_flux"): the volume's density and emission grids, and with them the
+// grid "ms_emission" (LG_MSG_EMISSION at the density's active voxels) for hosts' shaders.
+enum class MsgFile { Msg, WithVolume, WithEmission };
+// Throws Io, InvalidArgument (the volume has a grid of one of the MSG's names).
+void writeMsg(const Msg& msg, const std::string& path, MsgFile contents = MsgFile::Msg);
 // Reads an MSG written by writeMsg for `scene` (whose volume must have the bounds recorded).
 // Throws Io, Format, NotFound, InvalidArgument.
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path);

@@ -37,15 +37,37 @@ DensityResponse parseResponse(const std::string& text, const std::string& path) 
 
 constexpr const char* kGridName = "ms";
 constexpr const char* kFluxGridName = "ms_flux";  // MsgGrid::flux, with an anisotropic phase
+constexpr const char* kEmissionGridName = "ms_emission";  // MsgFile::WithEmission
 constexpr const char* kFormatKey = "lightgraph_msg_format";
 constexpr int kFormatVersion = 1;
 constexpr const char* kUnrecordedWorkingSpace = "Linear Rec.709";  // the built-in config's
 
 openvdb::Vec3d vdbBounds(Vec3 v) { return {v.x, v.y, v.z}; }
 
+// LG_MSG_EMISSION at the centre of every active voxel of the density, on its topology and
+// transform: a host's shader reads this one attribute instead of rebuilding the lookup's density
+// mask and response from nodes (which Cycles evaluates at every step of its volume tracking).
+// One thread: the call has no context to say how many.
+openvdb::Vec3SGrid::Ptr emissionGrid(const Msg& msg) {
+    const openvdb::FloatGrid& density = *msg.scene().volume->grids().density;
+    auto tree = std::make_shared<openvdb::Vec3STree>(density.tree(), openvdb::Vec3s(0.0f), openvdb::TopologyCopy());
+    tree->voxelizeActiveTiles();
+    const MsgSampler sampler(msg, LookupOrder::Any);
+    const openvdb::math::Transform& xform = density.transform();
+    for (auto leaf = tree->beginLeaf(); leaf; ++leaf)
+        for (auto v = leaf->beginValueOn(); v; ++v) {
+            const Rgb e = sampler.lookup(xform.indexToWorld(v.getCoord()), MsgQuantity::Emission);
+            v.setValue(openvdb::Vec3s(e.r, e.g, e.b));
+        }
+    auto grid = openvdb::Vec3SGrid::create(tree);
+    grid->setTransform(density.transform().copy());
+    grid->setName(kEmissionGridName);
+    return grid;
+}
+
 }  // namespace
 
-void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
+void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
     openvdb::initialize();
     auto grid = msg.grid().grid->deepCopy();
     grid->setName(kGridName);
@@ -77,14 +99,15 @@ void writeMsg(const Msg& msg, const std::string& path, bool withVolume) {
         flux->setName(kFluxGridName);
         grids.push_back(flux);
     }
-    if (withVolume) {
+    if (contents != MsgFile::Msg) {
         // One file a host loads as a volume object: its density (and emission) with the ms grids.
         const VolumeGrids& volume = msg.scene().volume->grids();
-        for (const std::string name : {kGridName, kFluxGridName})
+        for (const std::string name : {kGridName, kFluxGridName, kEmissionGridName})
             if (volume.density->getName() == name || (volume.emission && volume.emission->getName() == name))
                 fail(Status::InvalidArgument, "the volume has a grid named '" + name + "' already");
         grids.push_back(volume.density);
         if (volume.emission) grids.push_back(volume.emission);
+        if (contents == MsgFile::WithEmission) grids.push_back(emissionGrid(msg));
     }
     try {
         openvdb::io::File file(path);

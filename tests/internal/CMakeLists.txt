@@ -34,3 +34,10 @@ target_link_libraries(test_dense_density PRIVATE PkgConfig::CMOCKA OpenVDB::open
 target_compile_options(test_dense_density PRIVATE ${LG_WARNINGS})
 add_test(NAME test_dense_density COMMAND test_dense_density)
 set_tests_properties(test_dense_density PROPERTIES LABELS "c" TIMEOUT 300)
+
+# The emission grid lg_msg_write_with_emission writes, read back with OpenVDB (public API).
+add_executable(test_emission_grid test_emission_grid.cpp)
+target_link_libraries(test_emission_grid PRIVATE lightgraph PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
+target_compile_options(test_emission_grid PRIVATE ${LG_WARNINGS})
+add_test(NAME test_emission_grid COMMAND test_emission_grid)
+set_tests_properties(test_emission_grid PROPERTIES LABELS "c" TIMEOUT 300 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")

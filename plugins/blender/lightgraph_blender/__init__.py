@@ -11,7 +11,6 @@ supplies the rest. Needs the `lightgraph` Python package (bindings/python) impor
 """
 from __future__ import annotations
 
-import math
 import os
 import time
 from typing import Any, Dict, Tuple
@@ -80,12 +79,15 @@ def _output_path(obj) -> str:
     return os.path.join(directory, f"{bpy.path.clean_name(obj.name)}_lightgraph.vdb")
 
 
-def _wire_material(material, node, settings, density_attribute: str, response=(), mean_cosine: float = 0.0) -> None:
-    """Emission = ms ⊙ (scattering colour) × camera-ray × ρ × clamp(max(ρ, ρ₀), 0, 1)^p × g(ρ) × scale / 4π,
-    ρ = Density × grid value, ρ₀ the response's first knot (0 without one), g the bake's density response (knots (ln ρ, factor), piecewise
-    linear, built from clamped Map Range nodes): our renderer's LG_MSG_EMISSION per unit length,
-    on camera rays only so Cycles does not scatter it again. With an anisotropic phase (mean
-    cosine ḡ ≠ 0) also times the directional lobe lg_render_tile applies (_lobe_nodes)."""
+def _wire_material(material, node, mean_cosine: float = 0.0) -> None:
+    """Emission Color = the baked grid ms_emission, our renderer's LG_MSG_EMISSION per unit length
+    at the density's voxels (ms ⊙ scattering colour × ρ × clamp(max(ρ, ρ₀), 0, 1)^p × g(ρ) ×
+    scale / 4π, with ρ = Density × grid value and g the bake's density response), and Emission
+    Strength = Is Camera Ray, so Cycles does not scatter it again; with an anisotropic phase
+    (mean cosine ḡ ≠ 0) the strength is also the directional lobe lg_render_tile applies
+    (_lobe_nodes). One attribute rather than the lookup rebuilt from nodes: Cycles evaluates the
+    shader at every step of its volume tracking, and the 36-node chain of the density mask and
+    response rendered 3× slower per sample (plugins/blender/README.md)."""
     tree = material.node_tree
     nodes, links = tree.nodes, tree.links
     for old in [n for n in nodes if n.name.startswith(NODE_PREFIX)]:
@@ -99,44 +101,16 @@ def _wire_material(material, node, settings, density_attribute: str, response=()
         n.location = (node.location.x - 600, node.location.y - 100 * len([m for m in nodes if m.name.startswith(NODE_PREFIX)]))
         return n
 
-    ms = add("ShaderNodeAttribute", "ms", attribute_name="ms", attribute_type="GEOMETRY")
-    dens = add("ShaderNodeAttribute", "density", attribute_name=density_attribute, attribute_type="GEOMETRY")
+    emission = add("ShaderNodeAttribute", "ms_emission", attribute_name="ms_emission", attribute_type="GEOMETRY")
     path = add("ShaderNodeLightPath", "light path")
-    rho = add("ShaderNodeMath", "rho", operation="MULTIPLY")
-    rho.inputs[1].default_value = node.inputs["Density"].default_value
-    links.new(dens.outputs["Fac"], rho.inputs[0])
-    clamp = add("ShaderNodeMath", "clamp", operation="MINIMUM")
-    clamp.inputs[1].default_value = 1.0
-    if response:  # the mask is taken at no less than the response's first knot (densityMask in C++)
-        floor = add("ShaderNodeMath", "mask floor", operation="MAXIMUM")
-        floor.inputs[1].default_value = math.exp(response[0][0])
-        links.new(rho.outputs[0], floor.inputs[0])
-        links.new(floor.outputs[0], clamp.inputs[0])
-    else:
-        links.new(rho.outputs[0], clamp.inputs[0])
-    mask = add("ShaderNodeMath", "mask", operation="POWER")
-    mask.inputs[1].default_value = settings.mask_power
-    links.new(clamp.outputs[0], mask.inputs[0])
-    weight = add("ShaderNodeMath", "weight", operation="MULTIPLY")
-    links.new(rho.outputs[0], weight.inputs[0])
-    links.new(_response_nodes(add, links, rho.outputs[0], mask.outputs[0], response), weight.inputs[1])
-    camera_only = add("ShaderNodeMath", "camera rays", operation="MULTIPLY")
-    links.new(weight.outputs[0], camera_only.inputs[0])
-    links.new(path.outputs["Is Camera Ray"], camera_only.inputs[1])
-    strength = add("ShaderNodeMath", "strength", operation="MULTIPLY")
-    strength.inputs[1].default_value = settings.scale / (4 * math.pi)
+    links.new(emission.outputs["Vector"], node.inputs["Emission Color"])
     if mean_cosine != 0:
-        directional = add("ShaderNodeMath", "directional", operation="MULTIPLY")
-        links.new(camera_only.outputs[0], directional.inputs[0])
-        links.new(_lobe_nodes(add, links, mean_cosine), directional.inputs[1])
-        links.new(directional.outputs[0], strength.inputs[0])
+        strength = add("ShaderNodeMath", "directional", operation="MULTIPLY")
+        links.new(path.outputs["Is Camera Ray"], strength.inputs[0])
+        links.new(_lobe_nodes(add, links, mean_cosine), strength.inputs[1])
+        links.new(strength.outputs[0], node.inputs["Emission Strength"])
     else:
-        links.new(camera_only.outputs[0], strength.inputs[0])
-    tint = add("ShaderNodeVectorMath", "scattering", operation="MULTIPLY")
-    tint.inputs[1].default_value = tuple(node.inputs["Color"].default_value[:3])
-    links.new(ms.outputs["Vector"], tint.inputs[0])
-    links.new(tint.outputs[0], node.inputs["Emission Color"])
-    links.new(strength.outputs[0], node.inputs["Emission Strength"])
+        links.new(path.outputs["Is Camera Ray"], node.inputs["Emission Strength"])
 
 
 def _lobe_nodes(add, links, mean_cosine: float):
@@ -181,32 +155,6 @@ def _lobe_nodes(add, links, mean_cosine: float):
     return math_node("lobe", "DIVIDE", math_node("2κ e", "MULTIPLY", math_node("2κ", "MULTIPLY", kappa, 2.0), peak), tail)
 
 
-def _response_nodes(add, links, rho_socket, mask_socket, response):
-    """mask × g(ρ) as nodes: g = f₀ + Σ_k MapRange(ln ρ; x_k..x_{k+1} → 0..f_{k+1} − f_k, clamped)."""
-    if not response:
-        return mask_socket
-    log_rho = add("ShaderNodeMath", "ln rho", operation="LOGARITHM")
-    log_rho.inputs[1].default_value = math.e
-    links.new(rho_socket, log_rho.inputs[0])
-    total = add("ShaderNodeMath", "response", operation="MULTIPLY")
-    total.inputs[1].default_value = response[0][1]
-    links.new(mask_socket, total.inputs[0])
-    socket = total.outputs[0]
-    for k, ((x0, f0), (x1, f1)) in enumerate(zip(response, response[1:])):
-        piece = add("ShaderNodeMapRange", f"response {k}", clamp=True)
-        piece.inputs["From Min"].default_value, piece.inputs["From Max"].default_value = x0, x1
-        piece.inputs["To Min"].default_value, piece.inputs["To Max"].default_value = 0.0, f1 - f0
-        links.new(log_rho.outputs[0], piece.inputs["Value"])
-        scaled = add("ShaderNodeMath", f"response {k} masked", operation="MULTIPLY")
-        links.new(piece.outputs["Result"], scaled.inputs[0])
-        links.new(mask_socket, scaled.inputs[1])
-        summed = add("ShaderNodeMath", f"response {k} sum", operation="ADD")
-        links.new(socket, summed.inputs[0])
-        links.new(scaled.outputs[0], summed.inputs[1])
-        socket = summed.outputs[0]
-    return socket
-
-
 def bake(context, obj) -> Dict[str, Any]:
     """Bakes and wires `obj`; returns timings and whether the graph was reused."""
     import lightgraph as lg
@@ -248,14 +196,14 @@ def bake(context, obj) -> Dict[str, Any]:
     msg = lg.Msg.bake(graph, scene, grid_factor=settings.grid_factor, points_per_kernel=settings.points_per_kernel)
     _STATS["bakes"] += 1
     output = _output_path(obj)
-    msg.write_with_volume(output)
+    msg.write_with_volume(output, emission=True)
     settings.baked_path = output
     volume_data.filepath = output
     volume_data.grids.load()
     volume_data.render.precision = "FULL"
     # Without the bake's ms_flux grid (isotropic, or a skipped bake) the attribute reads zero and
     # the lobe is 1.
-    _wire_material(material, node, settings, density_attribute, msg.density_response, shading["anisotropy"])
+    _wire_material(material, node, shading["anisotropy"])
     context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
     return {"graph_reused": reused, "graph_seconds": graph_seconds,
             "bake_seconds": time.perf_counter() - start - graph_seconds, "path": output}

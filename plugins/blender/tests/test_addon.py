@@ -42,13 +42,17 @@ def test_bake_and_render_in_cycles(registered, tmp_path):
     assert bpy.ops.lightgraph.bake() == {"FINISHED"}
     baked = obj.data.lightgraph.baked_path
     assert Path(baked).is_file() and obj.data.filepath == baked
-    assert {g.name for g in obj.data.grids} >= {"density", "ms"}
+    assert {g.name for g in obj.data.grids} >= {"density", "ms", "ms_emission"}
     assert scene.cycles.volume_bounces == 0
+    # The shader reads the baked emission (one attribute), not the lookup rebuilt from nodes.
+    material = obj.active_material
+    node = convert.principled_volume(material)
+    wired = {l.to_socket.name: l.from_node for l in material.node_tree.links if l.to_node == node}
+    assert getattr(wired["Emission Color"], "attribute_name", "") == "ms_emission"
+    assert wired["Emission Strength"].bl_idname == "ShaderNodeLightPath"
     with_lg, lg_seconds = render(scene, tmp_path, "lightgraph", samples=64)
 
     # Cycles' own multiple scattering, at high spp: the reference.
-    material = obj.active_material
-    node = convert.principled_volume(material)
     for link in list(material.node_tree.links):
         if link.to_node == node and link.to_socket.name in ("Emission Color", "Emission Strength"):
             material.node_tree.links.remove(link)
@@ -68,8 +72,6 @@ def test_bake_and_render_in_cycles(registered, tmp_path):
                           scatter_mask_power=settings.mask_power)
     msg = lg.Msg.read(ours_scene, baked)
     ours = lg.render(ours_scene, convert.camera_of(scene, obj), W, H, aovs=("single", "multiple"), msg=msg, samples=16)
-    response_nodes = [n for n in material.node_tree.nodes if n.name.startswith(addon.NODE_PREFIX + "response")]
-    assert bool(response_nodes) == bool(msg.density_response)  # the density response is wired when fitted
     ratio = ms_cycles.mean() / ours["multiple"].mean()
     print(f"MS in Cycles / ours: {ratio:.3f}; single in Cycles / ours: {single.mean() / ours['single'].mean():.3f}")
     assert 0.75 < ratio < 1.33

@@ -137,10 +137,13 @@ class Msg(Handle):
                                             float_pointer(diffused)))
         return positions, diffused
 
-    def write_with_volume(self, path: PathLike) -> None:
+    def write_with_volume(self, path: PathLike, emission: bool = False) -> None:
         """Writes the "ms" grid together with the volume's density (and emission) grids: one .vdb
-        a host such as Cycles loads as a volume whose attribute "ms" is the grid."""
-        check(lib.lg_msg_write_with_volume(self.cdata, os.fsencode(path)))
+        a host such as Cycles loads as a volume whose attribute "ms" is the grid. With
+        `emission`, also the grid "ms_emission": the "emission" lookup at the density's active
+        voxels, for a host's shader to read as its emission per unit length in one lookup."""
+        function = lib.lg_msg_write_with_emission if emission else lib.lg_msg_write_with_volume
+        check(function(self.cdata, os.fsencode(path)))
 
     def to_bytes(self) -> bytes:
         """The MSG as the bytes of its .vdb file (see write)."""

@@ -124,6 +124,13 @@ impl Msg {
         check(unsafe { sys::lg_msg_write_with_volume(self.raw(), path.as_ptr()) })
     }
 
+    /// Like `write_with_volume`, plus the grid "ms_emission": the `Emission` lookup at the
+    /// density's active voxels, for a host's shader to read as emission per unit length.
+    pub fn write_with_emission(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        check(unsafe { sys::lg_msg_write_with_emission(self.raw(), path.as_ptr()) })
+    }
+
     /// The vertices of one iteration after diffusion: (positions, diffused light), for merging
     /// a bake split across processes (see `from_vertices`).
     pub fn iteration_vertices(&self, iteration: usize) -> Result<(Vec<[f64; 3]>, Vec<[f32; 3]>)> {
