@@ -139,6 +139,21 @@ def test_msg_cache_round_trip_and_wrong_files(context, reference_scene, tmp):
         lg.Msg.read(scene, tmp / "absent.vdb", context=context)
 
 
+def test_host_files_with_and_without_the_emission_grid(context, reference_scene, tmp):
+    scene, _, msg = reference_scene
+    plain, with_emission = tmp / "host.vdb", tmp / "host_emission.vdb"
+    msg.write_with_volume(plain)
+    msg.write_with_volume(with_emission, emission=True)
+    points = lattice()
+    for path in (plain, with_emission):  # both stay an MSG and a volume to the library
+        assert np.array_equal(lg.Msg.read(scene, path, context=context).sample(points, "raw"), msg.sample(points, "raw"))
+        assert lg.Volume.open(path, density_grid="density", context=context).active_voxels > 0
+    with pytest.raises(lg.UnsupportedError, match="ms_emission"):  # there, and a vec3 grid
+        lg.Volume.open(with_emission, density_grid="ms_emission", context=context)
+    with pytest.raises(lg.NotFoundError):
+        lg.Volume.open(plain, density_grid="ms_emission", context=context)
+
+
 def test_strided_lookup_points_and_output(reference_scene):
     _, _, msg = reference_scene
     points = lattice().astype(np.float32)
