@@ -245,6 +245,7 @@ int runBake(const RenderOptions& options, const CommonOptions& common) {
         l.setup.rebake = true;
         checkGridPath(options.exrPath, "-o");
         Msg msg = multipleScattering(l, common);
+        if (options.forHost) check(lg_msg_write_with_emission(msg.get(), options.exrPath.c_str()), "-o");
         double voxel = 0;
         uint64_t active = 0;
         lg_msg_info(msg.get(), &voxel, &active);

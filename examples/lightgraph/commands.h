@@ -21,6 +21,8 @@ struct RenderOptions {
     std::string daskAddress;   // render on a Dask cluster through the Python binding (lightgraph.farm)
     // Colour management: the scene's color_config and output.display/view/look ("" keeps the scene's).
     std::string colorConfig, display, view, look;
+    // bake: the file for a host renderer (lg_msg_write_with_emission) rather than the grid alone.
+    bool forHost = false;
 };
 
 // `render --dask ADDRESS`: hands the command over to `python -m lightgraph.farm` (the Python

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
     bakeCommand->add_option("-o,--output", bake.exrPath, "Multiple-scattering grid (.vdb)")->required();
     bakeCommand->add_option("--set", bake.overrides, "Override a scene value: KEY=VALUE");
     bakeCommand->add_option("--color-config", bake.colorConfig, "OpenColorIO config to bake under");
+    bakeCommand->add_flag("--for-host", bake.forHost,
+                          "Also write the volume's density and the grid ms_emission (the emission per unit "
+                          "length at its voxels), for a host renderer's shader");
     addCommon(bakeCommand);
 
     std::string infoPath, infoColorConfig;

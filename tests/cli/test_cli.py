@@ -237,6 +237,18 @@ def test_bake_writes_a_grid_that_render_reuses(tmp_path):
     assert (a == b).all()
 
 
+def test_bake_for_a_host_writes_the_density_and_the_emission_grid(tmp_path):
+    path = write_scene(tmp_path, dict(SMALL_CLOUD, multiple_scattering={"graph": {"iterations": 2}}))
+    result = run("bake", path, "-o", tmp_path / "host.vdb", "--for-host", "-q")
+    assert result.returncode == 0, result.stderr
+    info = run("info", tmp_path / "host.vdb")
+    assert info.returncode == 0, info.stderr
+    names = {line.split()[0] for line in info.stdout.splitlines() if line.strip()}
+    assert {"ms", "ms_emission", "density"} <= names, info.stdout
+    plain = run("bake", path, "-o", tmp_path / "plain.vdb", "-q")
+    assert plain.returncode == 0 and "ms_emission" not in run("info", tmp_path / "plain.vdb").stdout
+
+
 def test_info_lists_grids():
     plume = DATA / "plume_f050.vdb"
     if not plume.exists():
