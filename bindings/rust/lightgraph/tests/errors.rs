@@ -148,6 +148,22 @@ fn msg_cache_round_trip_and_rebake_with_new_lights() {
 }
 
 #[test]
+fn host_files_with_the_emission_grid_stay_an_msg_and_a_volume() {
+    let ctx = Context::new().unwrap();
+    let r = reference_scene(&ctx);
+    let path = tmp_dir().join("host_emission.vdb");
+    r.msg.write_with_emission(&path).unwrap();
+    let again = Msg::read(&ctx, &r.scene, &path).unwrap();
+    assert_eq!(again.info().unwrap(), r.msg.info().unwrap());
+    let density = Params::new().unwrap().set("density_grid", "density").unwrap();
+    assert!(Volume::open(&ctx, &path, Some(&density)).is_ok());
+    // The emission grid is there, and a vec3 grid: not a density.
+    let emission = Params::new().unwrap().set("density_grid", "ms_emission").unwrap();
+    let err = Volume::open(&ctx, &path, Some(&emission)).unwrap_err();
+    assert_eq!(err.status(), Status::Unsupported, "{err}");
+}
+
+#[test]
 fn split_bakes_merge_bit_identically() {
     let ctx = Context::new().unwrap();
     let r = reference_scene(&ctx); // 3 iterations, seed 7
