@@ -47,7 +47,7 @@ bench-trade: deps build
 # instrumented library cannot be loaded into an uninstrumented Python.
 test-asan: deps
 	$(MAKE) BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=address build
-	ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -L '^(c|cli)$$' -FA python_binding
+	ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j$(CTEST_JOBS) -L '^(c|cli)$$' -FA python_binding
 
 # The C test suite under ThreadSanitizer, against a oneTBB built with TSan (scripts/build-tsan-tbb.sh):
 # TSan sees no synchronisation inside an uninstrumented TBB.
@@ -55,7 +55,7 @@ TSAN_TBB := $(CURDIR)/build-tsan/tbb
 test-tsan: deps
 	scripts/build-tsan-tbb.sh
 	$(MAKE) BUILD_DIR=build-tsan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS="-DLG_SANITIZE=thread -DTBB_DIR=$(TSAN_TBB)/lib/cmake/TBB" build
-	LD_LIBRARY_PATH=$(TSAN_TBB)/lib TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --test-dir build-tsan --output-on-failure -L '^c$$'
+	LD_LIBRARY_PATH=$(TSAN_TBB)/lib TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --test-dir build-tsan --output-on-failure -j$(CTEST_JOBS) -L '^c$$'
 
 # libFuzzer harnesses (clang, ASan + UBSan), FUZZ_SECONDS each (default 60).
 fuzz: deps
