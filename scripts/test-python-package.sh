@@ -12,10 +12,7 @@ WORK="$BUILD_DIR/packaging"
 rm -rf "$WORK"
 mkdir -p "$WORK/tree" "$WORK/run"
 
-# The copy: what `git clone` would give, plus files not yet committed.
-(cd "$TREE" && git ls-files -z --cached --others --exclude-standard) |
-  (cd "$TREE" && xargs -0 -r sh -c 'for f; do [ -e "$f" ] && printf "%s\0" "$f"; done' sh) |
-  tar -C "$TREE" --null -T - -cf - | tar -C "$WORK/tree" -xf -
+"$TREE/scripts/copy-tree.sh" "$WORK/tree"
 
 # The interpreter the project's venv was made from, so wheels from pip's cache fit.
 PYTHON=$("$TREE/.venv/bin/python" -c "import sys; print(sys._base_executable)")

@@ -9,9 +9,7 @@ BUILD_DIR=$(cd "${1:-$TREE/build}" && pwd)
 WORK="$BUILD_DIR/packaging-rust"
 rm -rf "$WORK"
 mkdir -p "$WORK"
-(cd "$TREE" && git ls-files -z --cached --others --exclude-standard) |
-  (cd "$TREE" && xargs -0 -r sh -c 'for f; do [ -e "$f" ] && printf "%s\0" "$f"; done' sh) |
-  tar -C "$TREE" --null -T - -cf - | tar -C "$WORK" -xf -
+"$TREE/scripts/copy-tree.sh" "$WORK"
 
 export PATH="$PATH:$HOME/.cargo/bin"
 command -v cargo > /dev/null || { echo "test-rust-package: cargo not found (install Rust with rustup)" >&2; exit 1; }

@@ -90,14 +90,18 @@ public:
     // the stencil then lies in a tile or the background, of one value).
     Value sampleBrick(const Leaf* leaf, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
         if (!leaf) return accessor_.getValue(ijk);
-        const Value* v = leaf->buffer().data();
-        const openvdb::Index o = Leaf::coordToOffset(ijk);
-        constexpr openvdb::Index dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
+        constexpr size_t dx = 1u << (2 * Leaf::LOG2DIM), dy = 1u << Leaf::LOG2DIM, dz = 1;
+        return lerpStencil(leaf->buffer().data() + Leaf::coordToOffset(ijk), dx, dy, dz, ijk, u);
+    }
+
+    // The in-brick arithmetic, on the stencil whose first value is v[0] (strides in values), in
+    // float: shared by every sampler that must give these values bit for bit (DenseFloatGrid).
+    static Value lerpStencil(const Value* v, size_t dx, size_t dy, size_t dz, const openvdb::Coord& ijk,
+                             const openvdb::Vec3d& u) {
         const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
         const auto lerp = [](const Value& a, const Value& b, float t) { return a + (b - a) * t; };
-        const Value c00 = lerp(v[o], v[o + dz], fz), c01 = lerp(v[o + dy], v[o + dy + dz], fz);
-        const Value c10 = lerp(v[o + dx], v[o + dx + dz], fz);
-        const Value c11 = lerp(v[o + dx + dy], v[o + dx + dy + dz], fz);
+        const Value c00 = lerp(v[0], v[dz], fz), c01 = lerp(v[dy], v[dy + dz], fz);
+        const Value c10 = lerp(v[dx], v[dx + dz], fz), c11 = lerp(v[dx + dy], v[dx + dy + dz], fz);
         return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
     }
 
@@ -152,13 +156,7 @@ public:
     float sample(const float* v, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
         if (!v) return background_;
         const size_t dy = nz_, dx = dx_, dz = 1;
-        if (GridSampler::stencilInBrick(ijk)) {  // GridSampler::sampleBrick's arithmetic
-            const float fx = float(u.x() - ijk.x()), fy = float(u.y() - ijk.y()), fz = float(u.z() - ijk.z());
-            const auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
-            const float c00 = lerp(v[0], v[dz], fz), c01 = lerp(v[dy], v[dy + dz], fz);
-            const float c10 = lerp(v[dx], v[dx + dz], fz), c11 = lerp(v[dx + dy], v[dx + dy + dz], fz);
-            return lerp(lerp(c00, c01, fy), lerp(c10, c11, fy), fx);
-        }
+        if (GridSampler::stencilInBrick(ijk)) return GridSampler::lerpStencil(v, dx, dy, dz, ijk, u);
         float data[2][2][2];  // BoxSampler's, weights in double
         for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j)
