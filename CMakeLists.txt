@@ -60,6 +60,7 @@ foreach(_dir IN LISTS _oiio_includes)
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+find_package(OpenEXR CONFIG REQUIRED)
 
 set(LG_WARNINGS -Wall -Wextra -Werror)
 if(LG_FUZZ)
@@ -89,7 +90,9 @@ add_library(lightgraph_objects OBJECT
   lib/render/settings.cpp
   lib/render/tile.cpp
   lib/image/color.cpp
+  lib/image/exr.cpp
   lib/image/image_io.cpp
+  lib/image/plugin_loader.cpp
   lib/api/api_core.cpp
   lib/api/api_objects.cpp
   lib/api/api_msg.cpp
@@ -100,7 +103,7 @@ target_include_directories(lightgraph_objects
 target_compile_options(lightgraph_objects PRIVATE ${LG_WARNINGS})
 target_compile_definitions(lightgraph_objects PRIVATE LG_BUILDING_LIBRARY)
 set_target_properties(lightgraph_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(lightgraph_objects PUBLIC OpenVDB::openvdb TBB::tbb OpenImageIO::OpenImageIO PkgConfig::OCIO)
+target_link_libraries(lightgraph_objects PUBLIC OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR PkgConfig::OCIO ${CMAKE_DL_LIBS})
 
 # Debug information for the C boundary only, so that the ABI check (abidw/abidiff) sees the
 # types of every public function without the cost of debug info for the OpenVDB-heavy core.
@@ -111,7 +114,7 @@ add_library(lightgraph SHARED $<TARGET_OBJECTS:lightgraph_objects>)
 add_library(LightGraph::lightgraph ALIAS lightgraph)
 target_include_directories(lightgraph PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(lightgraph PRIVATE OpenVDB::openvdb TBB::tbb OpenImageIO::OpenImageIO PkgConfig::OCIO)
+target_link_libraries(lightgraph PRIVATE OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR PkgConfig::OCIO ${CMAKE_DL_LIBS})
 set_target_properties(lightgraph PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS ${PROJECT_SOURCE_DIR}/lib/lightgraph.map)
@@ -119,6 +122,20 @@ target_link_options(lightgraph PRIVATE "LINKER:--version-script=${PROJECT_SOURCE
 if(NOT LG_FUZZ)  # clang links the sanitizer runtimes into the fuzzer executables, not the library
   target_link_options(lightgraph PRIVATE "LINKER:--no-undefined")
 endif()
+
+# Every image format but EXR, through OpenImageIO: a module the library loads on first use
+# (lib/image/image_plugin.h), beside it in the build tree and in <libdir>/lightgraph/ installed.
+add_library(lightgraph_oiio MODULE lib/image/oiio_plugin.cpp)
+target_include_directories(lightgraph_oiio PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(lightgraph_oiio PRIVATE OpenImageIO::OpenImageIO)
+target_compile_options(lightgraph_oiio PRIVATE ${LG_WARNINGS})
+set_target_properties(lightgraph_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:lightgraph>)
+if(NOT LG_FUZZ)
+  target_link_options(lightgraph_oiio PRIVATE "LINKER:--no-undefined")
+endif()
+# Anything that links the library may write a preview: build the plugin with it.
+add_dependencies(lightgraph lightgraph_oiio)
 
 if(LG_BUILD_TOOLS)
   add_subdirectory(examples)
@@ -140,6 +157,7 @@ install(TARGETS lightgraph EXPORT LightGraphTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS lightgraph_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/lightgraph)
 install(FILES include/lightgraph.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT LightGraphTargets NAMESPACE LightGraph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/LightGraph)
 include(CMakePackageConfigHelpers)

@@ -33,6 +33,7 @@ install: build
 bench: deps build
 	bench/render_vs_vdb_render.sh $(BUILD_DIR)
 	$(BUILD_DIR)/bench/bench_lookup $(BUILD_DIR)
+	bench/peak_memory.sh $(BUILD_DIR) $(ORIGINAL_MAIN)
 	bench/multiple_scattering.sh $(BUILD_DIR)
 	scripts/install-python-binding.sh $(BUILD_DIR)
 	.venv/bin/python bench/shadow_cache.py

@@ -329,14 +329,16 @@ typedef struct lg_light lg_light;
  * `lightgraph params` has the full list):
  *   distant:     direction (float3, the direction light travels), color, intensity (irradiance)
  *   point:       position, color, intensity (radiant intensity; irradiance falls as 1/d^2)
- *   environment: map (path of an image OpenImageIO reads, lat-long; "" for constant), color,
+ *   environment: map (path of a lat-long image: EXR, or any format OpenImageIO reads, loaded
+ *                as lg_image_write says; "" for constant), color,
  *                intensity (radiance scale), rotation (float3, degrees), samples
  * Colours are converted into the context's working space (lg_context_set_color_config): `color`
  * from "color_space" ("" for the working space), the map from "map_color_space" ("" for the
- * file's: what OpenImageIO read from it, e.g. sRGB for an 8-bit PNG, else the config's file
+ * file's: its metadata, e.g. an EXR's colorSpace or sRGB for an 8-bit PNG, else the config's file
  * rules), before the map is importance-sampled.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (unknown type, parameter not for this type, bad
- *   value, a colour space the config lacks), LG_ERROR_IO / LG_ERROR_FORMAT (map unreadable). Since 0.1. */
+ *   value, a colour space the config lacks), LG_ERROR_IO / LG_ERROR_FORMAT (map unreadable),
+ *   LG_ERROR_UNSUPPORTED (a non-EXR map without the OpenImageIO module). Since 0.1. */
 LG_API lg_status lg_light_create(lg_context* context, const char* type, const lg_params* params,
                                  lg_light** out);
 LG_API lg_status lg_light_retain(lg_light* light);
@@ -595,9 +597,14 @@ LG_API lg_status lg_render_tile(lg_context* context, const lg_scene* scene,
  *  - .png/.jpg/.tif ...: the beauty buffer only, through the context's OpenColorIO config
  *    (lg_context_set_color_config): "exposure" (stops), then "look" and the "display"/"view"
  *    transform ("" for the config's defaults), composited over black.
+ * EXRs are written by OpenEXR; every other format by OpenImageIO, which the library loads the
+ * first time it needs it (the module lightgraph_oiio.so beside the library, or in a lightgraph/
+ * directory beside it; $LIGHTGRAPH_IMAGE_PLUGIN overrides): processes that only write EXRs never
+ * load OpenImageIO's libraries.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (bad sizes or buffers, no beauty for a preview,
  *   unknown display/view/look/colour space, the message listing the valid ones); LG_ERROR_IO
- *   (cannot write). Since 0.1. */
+ *   (cannot write); LG_ERROR_UNSUPPORTED (a non-EXR format and the OpenImageIO module cannot be
+ *   loaded: the message names where it looked). Since 0.1. */
 LG_API lg_status lg_image_write(lg_context* context, const char* path, int32_t width,
                                 int32_t height, const lg_aov_buffer* buffers, size_t buffer_count,
                                 const lg_params* params);
@@ -606,7 +613,8 @@ LG_API lg_status lg_image_write(lg_context* context, const char* path, int32_t w
  * an image writer exists for, its directory exists and is writable, and it is not a directory.
  * Call it before rendering, so that a bad output path fails at once instead of after the render.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, no extension, no writer for the extension);
- *   LG_ERROR_IO (the directory is missing or not writable, the path is a directory). Since 0.2. */
+ *   LG_ERROR_IO (the directory is missing or not writable, the path is a directory);
+ *   LG_ERROR_UNSUPPORTED (as lg_image_write). Since 0.2. */
 LG_API lg_status lg_image_check_path(const char* path);
 
 #ifdef __cplusplus

@@ -62,6 +62,13 @@ beauty, multiple = images["beauty"], images["multiple"]
 assert np.isfinite(beauty).all() and beauty[..., :3].max() > 0, "empty or non-finite render"
 assert multiple.max() > 0, "no multiple scattering in the render"
 assert Path("package.exr").stat().st_size > 0
+# EXRs need no OpenImageIO; a PNG loads the package's own plugin, beside the library.
+def mapped(name):
+    return {line.split()[-1] for line in Path("/proc/self/maps").read_text().splitlines() if name in line}
+assert not mapped("libOpenImageIO"), "writing an EXR loaded OpenImageIO"
+lg.write_image("package.png", images)
+assert mapped("lightgraph_oiio") == {str((package / "lightgraph_oiio.so").resolve())}, mapped("lightgraph_oiio")
+assert Path("package.png").stat().st_size > 0
 print(f"lightgraph {lg.__version__} from {package}: rendered 32x24, beauty mean {beauty[..., :3].mean():.4f}")
 EOF
 

@@ -56,5 +56,6 @@ else()
   # One file, named by its SONAME: a wheel cannot hold the usual symlinks.
   set_target_properties(lightgraph PROPERTIES VERSION ${PROJECT_VERSION_MAJOR})
   install(TARGETS lightgraph LIBRARY DESTINATION lightgraph NAMELINK_SKIP COMPONENT python)
+  install(TARGETS lightgraph_oiio LIBRARY DESTINATION lightgraph COMPONENT python)  # found beside the library
 endif()
 install(TARGETS lightgraph_python LIBRARY DESTINATION lightgraph COMPONENT python)

@@ -208,10 +208,10 @@ std::vector<ParamSpec> buildRegistry() {
                    "distant: irradiance; point: radiant intensity (W/sr); environment: radiance "
                    "scale of the map."),
         stringParam("light", "map_color_space", "",
-                    "environment: OpenColorIO colour space of the map ('' for the file's: what OpenImageIO "
-                    "reads from it, e.g. sRGB for 8-bit PNG, else the config's file rules)."),
+                    "environment: OpenColorIO colour space of the map ('' for the file's: its metadata, e.g. "
+                    "an EXR's colorSpace or sRGB for 8-bit PNG, else the config's file rules)."),
         stringParam("light", "map", "",
-                    "environment: lat-long radiance map read by OpenImageIO (EXR, HDR, ...); "
+                    "environment: lat-long radiance map (EXR through OpenEXR; HDR, PNG, ... through OpenImageIO); "
                     "'' for a constant colour."),
         float3Param("light", "rotation", {0, 0, 0}, -360, 360,
                     "environment: Euler rotation of the map in degrees (X, then Y, then Z)."),

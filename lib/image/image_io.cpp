@@ -8,17 +8,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include "core/error.h"
+#include "image/exr.h"
+#include "image/plugin_loader.h"
 
 namespace lg {
-
-namespace {
-// The EXR header attribute that names the file's colour space (OpenColorIO's name for it).
-constexpr const char* kColorSpaceAttribute = "colorSpace";
-}  // namespace
 
 namespace {
 
@@ -52,6 +48,23 @@ void convertLayers(std::vector<float>& pixels, const std::vector<std::string>& n
 
 }  // namespace
 
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+bool isExrPath(const std::string& path) { return lowerExtension(path) == ".exr"; }
+
+// The plugin's failures as the core's errors.
+void check(int status, const std::string& message) {
+    if (status != plugin::kPluginOk) fail(Status(status), message);
+}
+
+}  // namespace
+
 void writeExr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
               const ExrOptions& options) {
     const char* allowed[] = {"none", "rle", "zip", "zips", "piz"};
@@ -64,24 +77,16 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
         for (const std::string& c : layer.channels)
             names.push_back(layer.name.empty() ? c : layer.name + "." + c);
     }
-    OIIO::ImageSpec spec(width, height, int(names.size()),
-                         options.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    spec.channelnames = names;
-    spec.alpha_channel = -1;
-    for (size_t i = 0; i < names.size(); ++i)
-        if (names[i] == "A") spec.alpha_channel = int(i);
-    spec.attribute("compression", options.compression);
-    spec.attribute("Software", "LightGraph");
+    exr::OutputHeader header;
+    header.half = options.half;
+    header.compression = options.compression;
+    std::array<float, 8> xy;
     if (options.color) {
-        const std::string space = options.outputSpace.empty() ? options.color->workingSpace() : options.outputSpace;
-        spec.attribute("oiio:ColorSpace", space);
-        spec.attribute(kColorSpaceAttribute, space);  // OpenEXR keeps no oiio: attribute in the file
-        std::array<float, 8> xy;
-        if (options.color->chromaticities(space, xy))
-            spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), xy.data());
+        header.colorSpace = options.outputSpace.empty() ? options.color->workingSpace() : options.outputSpace;
+        if (options.color->chromaticities(header.colorSpace, xy)) header.chromaticities = xy.data();
     }
 
-    // Interleave every layer into one scanline buffer.
+    // Interleave every layer into one buffer, where the colour conversion happens.
     std::vector<float> pixels(size_t(width) * height * names.size());
     size_t channel0 = 0;
     for (const ImageLayer& layer : layers) {
@@ -95,25 +100,21 @@ void writeExr(const std::string& path, int width, int height, const std::vector<
         channel0 += n;
     }
     if (options.color && !options.outputSpace.empty()) convertLayers(pixels, names, *options.color, options.outputSpace);
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) fail(Status::Io, "cannot create an EXR writer for '" + path + "': " + OIIO::geterror());
-    if (!out->open(path, spec)) fail(Status::Io, "cannot write '" + path + "': " + out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()))
-        fail(Status::Io, "writing '" + path + "' failed: " + out->geterror());
-    if (!out->close()) fail(Status::Io, "closing '" + path + "' failed: " + out->geterror());
+    std::vector<exr::OutputChannel> channels;
+    for (size_t c = 0; c < names.size(); ++c)
+        channels.push_back({names[c], pixels.data() + c, names.size(), names.size() * size_t(width)});
+    exr::write(path, width, height, channels, header);
 }
 
 void checkImagePath(const std::string& path) {
     namespace fs = std::filesystem;
     const fs::path file(path);
+    const std::string formats = "; .exr for every AOV, .png/.jpg/.tif for a preview";
     if (!file.has_extension() || file.extension() == ".")
-        fail(Status::InvalidArgument, "'" + path + "' has no file extension (.exr for every AOV, .png/.jpg/.tif for a preview)");
-    // create() only looks the extension up among OIIO's writers; nothing is opened.
-    if (!OIIO::ImageOutput::create(path)) {
-        (void)OIIO::geterror();  // clear OIIO's message for this thread
+        fail(Status::InvalidArgument, "'" + path + "' has no file extension (" + formats.substr(2) + ")");
+    if (!isExrPath(path) && !imagePlugin("writing '" + path + "'").canWrite(path))
         fail(Status::InvalidArgument, "no image format writes '" + file.extension().string() + "' files ('" + path +
-                                          "'; .exr for every AOV, .png/.jpg/.tif for a preview)");
-    }
+                                          "'" + formats + ")");
     std::error_code error;
     if (fs::is_directory(file, error)) fail(Status::Io, "'" + path + "' is a directory");
     const fs::path directory = file.has_parent_path() ? file.parent_path() : fs::path(".");
@@ -135,17 +136,13 @@ void writePreview(const std::string& path, int width, int height, const ImageLay
         }
     const std::string display = color.toDisplay(options, rgb.data(), size_t(width) * height);
     for (float& v : rgb) v = std::clamp(v, 0.0f, 1.0f);
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) fail(Status::Io, "no image writer for '" + path + "': " + OIIO::geterror());
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
     // PNG's sRGB chunk for sRGB displays; other displays' encodings have no tag OIIO writes.
     std::string lowerDisplay = display;
     for (char& c : lowerDisplay) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (lowerDisplay.find("srgb") != std::string::npos) spec.attribute("oiio:ColorSpace", "sRGB");
-    if (!out->open(path, spec)) fail(Status::Io, "cannot write '" + path + "': " + out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, rgb.data()))
-        fail(Status::Io, "writing '" + path + "' failed: " + out->geterror());
-    if (!out->close()) fail(Status::Io, "closing '" + path + "' failed: " + out->geterror());
+    const bool srgb = lowerDisplay.find("srgb") != std::string::npos;
+    const plugin::ImagePlugin& writer = imagePlugin("writing '" + path + "'");
+    std::string message;
+    check(writer.writeRgb8(path, width, height, rgb.data(), srgb, message), message);
 }
 
 RgbImage readRgbImage(const std::string& path) {
@@ -158,38 +155,27 @@ RgbImage readRgbImage(const std::string& path) {
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error))
         fail(Status::Io, "image '" + path + "' is not a regular file");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) fail(Status::Format, "'" + path + "' is not an image OpenImageIO can read: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        fail(Status::Format, "image '" + path + "' has no pixels");
-    // A volume (OIIO reads OpenVDB files as 3-D images) is not a lat-long map; reading one as 2-D
-    // would also overrun the buffer below.
-    if (spec.depth > 1 || std::string(in->format_name()) == "openvdb")
-        fail(Status::Format, "'" + path + "' is a volume (" + std::string(in->format_name()) + ", depth " +
-                                 std::to_string(spec.depth) + "), not a 2-D image");
-    if (spec.nchannels > 64)
-        fail(Status::Format, "image '" + path + "' has " + std::to_string(spec.nchannels) + " channels");
-    if (double(spec.width) * spec.height > 1e9)
-        fail(Status::Format, "image '" + path + "' is too large");
-    std::vector<float> all(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        fail(Status::Format, "reading image '" + path + "' failed: " + in->geterror());
+    plugin::PluginImage read;
+    if (exr::isExrFile(path)) {
+        read = exr::read(path);
+    } else {
+        std::string message;
+        check(imagePlugin("reading image '" + path + "'").read(path, read, message), message);
+    }
     RgbImage image;
-    image.width = spec.width;
-    image.height = spec.height;
-    image.colorSpace = spec.get_string_attribute(kColorSpaceAttribute);
-    if (image.colorSpace.empty()) image.colorSpace = spec.get_string_attribute("oiio:ColorSpace");
-    image.rgb.resize(size_t(spec.width) * spec.height * 3);
-    for (size_t p = 0; p < size_t(spec.width) * spec.height; ++p)
-        for (int c = 0; c < 3; ++c) {
-            const float v = all[p * spec.nchannels + (spec.nchannels >= 3 ? c : 0)];
+    image.width = read.width;
+    image.height = read.height;
+    image.colorSpace = read.colorSpace;
+    image.rgb.resize(size_t(read.width) * read.height * 3);
+    const size_t channels = size_t(read.channels);
+    for (size_t p = 0; p < size_t(read.width) * read.height; ++p)
+        for (size_t c = 0; c < 3; ++c) {
+            const float v = read.pixels[p * channels + (channels >= 3 ? c : 0)];  // grey: replicated
             if (!std::isfinite(v))
                 fail(Status::Format, "image '" + path + "' has a non-finite value at pixel " +
-                                         std::to_string(p % spec.width) + ", " + std::to_string(p / spec.width));
+                                         std::to_string(p % read.width) + ", " + std::to_string(p / read.width));
             image.rgb[p * 3 + c] = v;
         }
-    in->close();
     return image;
 }
 

@@ -1,5 +1,6 @@
-// Image files through OpenImageIO: multi-layer EXR output tagged with its colour space,
-// colour-managed previews (image/color.h), and RGB input (environment maps). Depends on core only.
+// Image files: multi-layer EXR output tagged with its colour space, colour-managed previews
+// (image/color.h), and RGB input (environment maps). EXRs go through OpenEXR; every other
+// format through the OpenImageIO plugin, loaded on first use (image_plugin.h). Depends on core only.
 #pragma once
 
 #include <string>
@@ -22,7 +23,7 @@ struct ExrOptions {
     std::string compression = "zip";
     // The layers' values are in `color`'s working space; they are written in `outputSpace` (a
     // resolved name; "" keeps the working space): the R, G, B channels of every layer are
-    // converted, alpha is not. The file says which space it is in (oiio:ColorSpace) and, where
+    // converted, alpha is not. The file says which space it is in (colorSpace) and, where
     // the space's primaries are known, its chromaticities.
     const ColorConfig* color = nullptr;
     std::string outputSpace;
@@ -44,7 +45,7 @@ void writePreview(const std::string& path, int width, int height, const ImageLay
 struct RgbImage {
     int width = 0, height = 0;
     std::vector<float> rgb;    // row-major, row 0 at the top; the file's values, unconverted
-    std::string colorSpace;    // what OpenImageIO read as the file's colour space ("" if nothing)
+    std::string colorSpace;    // the file's colour space as its metadata names it ("" if nothing)
 };
 
 // Reads an image as float RGB (grey images are replicated). Throws Io / Format.

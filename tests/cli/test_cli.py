@@ -22,8 +22,9 @@ SMALL_CLOUD = {
 }
 
 
-def run(*args, cwd=None):
-    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300)
+def run(*args, cwd=None, env=None):
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300,
+                          env=None if env is None else {**os.environ, **env})
 
 
 def write_scene(tmp_path, scene, name="scene.json"):
@@ -183,6 +184,19 @@ def test_bad_environment_maps_are_errors(tmp_path, path, fragment):
     result = run("render", scene, "-o", tmp_path / "x.exr", "-q")
     assert result.returncode == 1, result.stderr
     assert "lights[0]" in result.stderr and fragment in result.stderr, result.stderr
+
+
+def test_exrs_need_no_image_plugin_and_previews_name_the_missing_one(tmp_path):
+    scene = write_scene(tmp_path, SMALL_CLOUD)
+    missing = {"LIGHTGRAPH_IMAGE_PLUGIN": str(tmp_path / "nowhere.so")}
+    result = run("render", scene, "-o", tmp_path / "x.exr", "-q", env=missing)
+    assert result.returncode == 0, result.stderr
+    assert "RGBA" in exr_channels(tmp_path / "x.exr")
+    result = run("render", scene, "-o", tmp_path / "y.exr", "--preview", tmp_path / "y.png", "-q", env=missing)
+    assert result.returncode == 1, result.stderr
+    assert "needs LightGraph's OpenImageIO plugin" in result.stderr, result.stderr
+    assert "nowhere.so: absent" in result.stderr, result.stderr
+    assert not (tmp_path / "y.exr").exists()  # refused before any work
 
 
 def test_output_paths_are_checked_before_any_work(tmp_path):

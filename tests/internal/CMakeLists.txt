@@ -41,3 +41,15 @@ target_link_libraries(test_emission_grid PRIVATE lightgraph PkgConfig::CMOCKA Op
 target_compile_options(test_emission_grid PRIVATE ${LG_WARNINGS})
 add_test(NAME test_emission_grid COMMAND test_emission_grid)
 set_tests_properties(test_emission_grid PROPERTIES LABELS "c" TIMEOUT 300 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
+
+# Image files without OpenImageIO in the process, and the OpenImageIO plugin loaded on demand.
+add_executable(test_image_files test_image_files.cpp ${PROJECT_SOURCE_DIR}/lib/image/exr.cpp
+  ${PROJECT_SOURCE_DIR}/lib/image/image_io.cpp ${PROJECT_SOURCE_DIR}/lib/image/plugin_loader.cpp
+  ${PROJECT_SOURCE_DIR}/lib/image/color.cpp)
+target_include_directories(test_image_files PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_image_files PRIVATE PkgConfig::CMOCKA OpenEXR::OpenEXR PkgConfig::OCIO ${CMAKE_DL_LIBS})
+target_compile_options(test_image_files PRIVATE ${LG_WARNINGS})
+add_dependencies(test_image_files lightgraph_oiio)
+add_test(NAME test_image_files COMMAND test_image_files)
+set_tests_properties(test_image_files PROPERTIES LABELS "c" TIMEOUT 120
+  ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};LIGHTGRAPH_IMAGE_PLUGIN=$<TARGET_FILE:lightgraph_oiio>")
