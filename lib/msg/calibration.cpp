@@ -71,6 +71,7 @@ public:
     ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
         : settings_(settings), region_(region), grid_(*scene.volume->grids().density), density_(grid_),
           walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
+          minExtinction_(std::min({extinction_.r, extinction_.g, extinction_.b})),
           densityMax_(walk_.medium()(densityMax)) {}
 
     // A position drawn in proportion to the medium's density (rejection from uniform draws in
@@ -84,10 +85,19 @@ public:
             if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
             if (settings_.visibleWeighting) {
                 // In proportion to density times the mean transmittance to outside: how likely
-                // a camera anywhere sees the point.
+                // a camera anywhere sees the point. Accepted when the transmittance towards a
+                // uniform direction exceeds a uniform threshold u, so the ray stops as soon as
+                // its depth shows that it cannot (no channel's e^{-σ depth} above u): most rays,
+                // from deep inside, stop within a few steps (on the demo cloud 98% of these tests
+                // fail, and they were most of the probes' time).
                 const Vec3 towards = uniformSphereDirection(rng);
-                const auto escape = walk_.shadows().march(index, walk_.map().direction(towards), kFarDistance, rng);
-                if (rng.uniform() >= ShadowMarcher::transmittance(escape, extinction_).mean()) continue;
+                const float u = rng.uniform();
+                double depth;
+                const double limit = minExtinction_ > 0 ? -std::log(double(u)) / minExtinction_ : kFarDistance;
+                if (!walk_.shadows().depthWithin(index, walk_.map().direction(towards), kFarDistance, limit, rng,
+                                                 depth) ||
+                    ShadowMarcher::transmittance({depth, 1}, extinction_).mean() <= u)
+                    continue;
             }
             const openvdb::Vec3d w = grid_.indexToWorld(index);
             out = {w.x(), w.y(), w.z()};
@@ -116,6 +126,7 @@ private:
     GridSampler density_;
     MediumWalk walk_;
     Rgb extinction_;
+    double minExtinction_;
     float densityMax_;
 };
 

@@ -66,28 +66,29 @@ public:
     };
     Result march(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
                  RandomStream& rng) {
-        const double tmax = std::min(distance, kFarDistance);
-        if (!spans_.start(index, indexPerWorld, worldPerIndex_, 0, tmax)) return {0, 1};
-        const double offset = rng.uniform() * step_;  // jittered lattice anchored at the point
-        double depth = 0, rouletteAt = rouletteDepth_;
+        double rouletteAt = rouletteDepth_;
         float weight = 1;
-        double t0, t1;
-        while (spans_.next(t0, t1)) {
-            t1 = std::min(t1, tmax);
-            const double k = std::ceil((t0 - offset) / step_);
-            for (double t = offset + std::max(k, 0.0) * step_; t <= t1; t += step_) {
-                const float rho = mapping_(density_.sample(index + indexPerWorld * t));
-                if (rho <= 0) continue;
-                depth += double(rho) * step_;
-                while (depth > rouletteAt) {  // unbiased early termination
-                    if (rng.uniform() < 0.5f) return {depth, 0};
-                    weight *= 2;
-                    rouletteAt += rouletteHalving_;
+        const double depth = accumulate(index, indexPerWorld, distance, rng, [&](double d) {
+            while (d > rouletteAt) {  // unbiased early termination
+                if (rng.uniform() < 0.5f) {
+                    weight = 0;
+                    return false;
                 }
+                weight *= 2;
+                rouletteAt += rouletteHalving_;
             }
-            if (t1 >= tmax) break;
-        }
+            return true;
+        });
         return {depth, weight};
+    }
+
+    // The same quadrature's depth without roulette, given up (false) as soon as it exceeds
+    // `limit`: whether a transmittance clears a threshold, for rays mostly far below it.
+    bool depthWithin(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance, double limit,
+                     RandomStream& rng, double& depth) {
+        bool within = true;
+        depth = accumulate(index, indexPerWorld, distance, rng, [&](double d) { return within = d <= limit; });
+        return within;
     }
 
     // Per-channel transmittance of a march result for extinction coefficients `sigmaT`.
@@ -98,6 +99,30 @@ public:
     }
 
 private:
+    // ∫ρ' dt on a lattice of the step jittered once per ray, skipping empty bricks; `more(depth)`
+    // after each sample that adds to the depth, which stops the ray when false.
+    template <typename More>
+    double accumulate(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double distance,
+                      RandomStream& rng, More&& more) {
+        const double tmax = std::min(distance, kFarDistance);
+        if (!spans_.start(index, indexPerWorld, worldPerIndex_, 0, tmax)) return 0;
+        const double offset = rng.uniform() * step_;  // jittered lattice anchored at the point
+        double depth = 0;
+        double t0, t1;
+        while (spans_.next(t0, t1)) {
+            t1 = std::min(t1, tmax);
+            const double k = std::ceil((t0 - offset) / step_);
+            for (double t = offset + std::max(k, 0.0) * step_; t <= t1; t += step_) {
+                const float rho = mapping_(density_.sample(index + indexPerWorld * t));
+                if (rho <= 0) continue;
+                depth += double(rho) * step_;
+                if (!more(depth)) return depth;
+            }
+            if (t1 >= tmax) break;
+        }
+        return depth;
+    }
+
     SpanWalker spans_;
     GridSampler density_;
     double worldPerIndex_;
