@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(LightGraph VERSION 0.4.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
+project(LightGraph VERSION 0.5.0 DESCRIPTION "Volume rendering with LightGraph multiple scattering"
         LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -79,6 +79,7 @@ add_library(lightgraph_objects OBJECT
   lib/volume/procedural.cpp
   lib/scene/camera.cpp
   lib/scene/light_cache.cpp
+  lib/scene/light_cache_io.cpp
   lib/scene/lights.cpp
   lib/scene/shading.cpp
   lib/graph/graph_build.cpp

@@ -48,7 +48,7 @@ extern "C" {
  * ========================================================================================== */
 
 #define LG_VERSION_MAJOR 0
-#define LG_VERSION_MINOR 4
+#define LG_VERSION_MINOR 5
 #define LG_VERSION_PATCH 0
 /* Encoded as MAJOR*10000 + MINOR*100 + PATCH. */
 #define LG_VERSION_NUMBER (LG_VERSION_MAJOR * 10000 + LG_VERSION_MINOR * 100 + LG_VERSION_PATCH)
@@ -583,6 +583,27 @@ LG_API lg_status lg_render_tile(lg_context* context, const lg_scene* scene,
                                 const lg_params* params, int32_t width, int32_t height,
                                 int32_t x0, int32_t y0, int32_t tile_width, int32_t tile_height,
                                 const lg_aov_buffer* buffers, size_t buffer_count);
+
+/* Light caches on disk. Writes the light caches that renders with `params` (scope "render":
+ * shadow_cache_resolution, environment_cache_resolution, environment_cache_samples; NULL for the
+ * defaults) read for `scene`, building them first unless a render or bake of the scene already
+ * has, to `path`: an OpenVDB file with one grid per light, the settings and the key of the scene
+ * (hashes of its density grid, its lights and its shadow medium). Another process, or a later
+ * run, reads them with lg_scene_read_light_caches instead of building its own: the workers of
+ * a farm, the renders of a shot that change only the camera. One thread while writing.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, bad parameters, shadow_cache = off, the
+ *   caches above the context's memory limit); LG_ERROR_IO; LG_ERROR_CANCELLED. Since 0.5. */
+LG_API lg_status lg_scene_write_light_caches(lg_context* context, const lg_scene* scene,
+                                             const lg_params* params, const char* path);
+/* Reads light caches written by lg_scene_write_light_caches into `scene` (replacing any it has
+ * of the same settings): renders and bakes whose cache settings are the file's then read them
+ * bit for bit as if they had built them. Refused unless the file was written for this scene's
+ * density grid, lights and shadow medium (colours in its working space).
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL; built for another density grid, other lights or
+ *   another shadow medium, the message says which; above the context's memory limit);
+ *   LG_ERROR_IO (cannot open); LG_ERROR_FORMAT (not such a file, corrupt, values out of range);
+ *   LG_ERROR_UNSUPPORTED (a newer format). Since 0.5. */
+LG_API lg_status lg_scene_read_light_caches(lg_context* context, const lg_scene* scene, const char* path);
 
 /* ============================================================================================
  * Images

@@ -49,6 +49,7 @@ void checkOutputs(const SceneSetup& s, const std::vector<std::string>& images) {
         if (!image.empty()) check(lg_image_check_path(image.c_str()), "output");
     if (!s.msgCache.empty() && (s.rebake || !std::ifstream(s.msgCache)))
         checkGridPath(s.msgCache, "multiple_scattering.cache");
+    if (!s.lightCache.empty()) checkGridPath(s.lightCache, "render.light_cache");
 }
 
 struct Loaded {
@@ -103,6 +104,22 @@ void writeContactSheet(lg_context* context, const std::string& path, int w, int 
     }
     const lg_aov_buffer buffer = {LG_AOV_BEAUTY, 0, sheet.data(), 4, 16 * int64_t(w)};
     check(lg_image_write(context, path.c_str(), 4 * w, h, &buffer, 1, image), "--contact-sheet");
+}
+
+// The scene's light caches from render.light_cache when that file holds this scene's; true
+// when read. A file of another scene's caches (a light or the density changed) is rebuilt after;
+// anything else there (not light caches, corrupt) is an error, never overwritten.
+bool readLightCaches(Loaded& l, const CommonOptions& common) {
+    const std::string& path = l.setup.lightCache;
+    if (path.empty() || !std::ifstream(path)) return false;
+    const lg_status status = lg_scene_read_light_caches(l.context.get(), l.setup.scene.get(), path.c_str());
+    if (status == LG_OK) {
+        if (common.verbose) std::printf("light caches: read %s\n", path.c_str());
+        return true;
+    }
+    if (status != LG_ERROR_INVALID_ARGUMENT) check(status, "render.light_cache");
+    if (!common.quiet) std::fprintf(stderr, "render.light_cache: %s; rebuilding them\n", lg_last_error());
+    return false;
 }
 
 // The multiple-scattering grid: read from the cache when it exists, else baked (and cached).
@@ -202,8 +219,12 @@ int renderScene(const nlohmann::json& scene, const std::string& where, const std
         const std::string preview = !options.previewPath.empty() ? options.previewPath : s.previewPath;
         checkOutputs(s, {exr, preview, options.contactSheet});
         const double loadSeconds = secondsSince(start);
+        const bool cachesRead = readLightCaches(l, common);  // before the bake, which reads them too
         Msg msg;
         if (s.multipleScattering) msg = multipleScattering(l, common, options.graphDumpDir);
+        if (!s.lightCache.empty() && !cachesRead)
+            check(lg_scene_write_light_caches(l.context.get(), s.scene.get(), s.render->get(), s.lightCache.c_str()),
+                  "render.light_cache");
 
         const int w = s.width, h = s.height;
         std::vector<float> beauty(size_t(w) * h * 4), single(size_t(w) * h * 3), multiple(single.size()),

@@ -358,7 +358,8 @@ SceneSetup buildScene(lg_context* context, const json& scene, const std::string&
     };
     setup.width = dimension("width", 960);
     setup.height = dimension("height", 540);
-    setup.render = paramsOf(render, "render", {"width", "height"}, where, "render");
+    setup.render = paramsOf(render, "render", {"width", "height", "light_cache"}, where, "render");
+    if (render.contains("light_cache")) setup.lightCache = resolve(baseDir, stringAt(render, "light_cache", where, "render"));
 
     const json ms = scene.value("multiple_scattering", json());
     if (!ms.is_null()) {

@@ -38,6 +38,7 @@ struct SceneSetup {
     bool multipleScattering = false;
     bool rebake = false;
     std::string msgCache;              // "" for none
+    std::string lightCache;            // render.light_cache: "" for none
     std::string exrPath, previewPath;  // from the scene's "output" ("" if absent)
 };
 

@@ -5,6 +5,8 @@
 #include "api/handles.h"
 #include "image/image_io.h"
 #include "render/settings.h"
+#include "scene/light_cache.h"
+#include "scene/scene.h"
 #include "render/tile.h"
 
 using lg::Status;
@@ -95,6 +97,32 @@ lg_status lg_render_tile(lg_context* context, const lg_scene* scene, const lg_ca
         const lg::TileRegion region{width, height, x0, y0, tile_width, tile_height};
         lg::renderTile(context->context, *scene->scene, *camera->camera, msg ? msg->msg.get() : nullptr, settings,
                        region, targets);
+    });
+}
+
+lg_status lg_scene_write_light_caches(lg_context* context, const lg_scene* scene, const lg_params* params,
+                                     const char* path) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(scene, "scene");
+        require(path, "path");
+        const lg::RenderSettings settings = lg::RenderSettings::fromParams(lg::ParamReader(dictOf(params), LG_SCOPE_RENDER));
+        if (!settings.lightCache.enabled)
+            lg::fail(Status::InvalidArgument, "the parameters ask for no light caches (shadow_cache = off)");
+        const lg::Scene& s = *scene->scene;
+        s.lightCaches->get(context->context, s, settings.lightCache)->write(path, s, settings.lightCache);
+    });
+}
+
+lg_status lg_scene_read_light_caches(lg_context* context, const lg_scene* scene, const char* path) {
+    return guard(__func__, [&] {
+        require(context, "context");
+        require(scene, "scene");
+        require(path, "path");
+        const lg::Scene& s = *scene->scene;
+        lg::LightCacheSettings settings;
+        auto caches = lg::LightCaches::read(context->context, s, path, settings);
+        s.lightCaches->adopt(settings, std::move(caches));
     });
 }
 

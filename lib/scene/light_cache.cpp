@@ -326,6 +326,26 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     return out;
 }
 
+LightCaches::Shape LightCaches::shapeOf(const Scene& scene, const LightCacheSettings& settings, size_t index) {
+    const bool environment = dynamic_cast<const EnvironmentLight*>(scene.lights.at(index).get()) != nullptr;
+    const LatticeShape lattice = shapeOver(*scene.volume->grids().density,
+                                           environment ? settings.environmentResolution : settings.resolution);
+    Shape shape{environment ? LightCache::Kind::Environment : LightCache::Kind::Depth, {}, lattice.spacing, {}};
+    for (int a = 0; a < 3; ++a) {
+        shape.lo[a] = lattice.lo[a];
+        shape.dims[a] = lattice.dims[a];
+    }
+    return shape;
+}
+
+void LightCacheStore::adopt(const LightCacheSettings& settings, std::shared_ptr<const LightCaches> caches) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    kept_.erase(std::remove_if(kept_.begin(), kept_.end(), [&](const auto& kept) { return kept.first == settings; }),
+                kept_.end());
+    if (kept_.size() >= kKept) kept_.erase(kept_.begin());
+    kept_.emplace_back(settings, std::move(caches));
+}
+
 std::shared_ptr<const LightCaches> LightCacheStore::get(const Context& context, const Scene& scene,
                                                         const LightCacheSettings& settings) {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "core/lattice.h"
@@ -57,12 +58,39 @@ struct LightCache {
     }
 };
 
+// What a scene's light caches are computed from, in three parts so that a refusal can say which
+// differs: the density grid (values, topology, transform), the lights, and the shadow medium
+// (density scale, clamp and extinction). Hashes, computed in one pass over the density.
+struct LightCacheKey {
+    uint64_t volume = 0, lights = 0, medium = 0;
+    static LightCacheKey of(const Scene& scene);
+};
+
 class LightCaches {
 public:
     // Builds the caches of every light of `scene` (cancellable through the context's progress;
     // refused with InvalidArgument naming their size when above the context's memory limit).
     static std::shared_ptr<const LightCaches> build(const Context& context, const Scene& scene,
                                                     const LightCacheSettings& settings);
+
+    // The caches on disk (light_cache_io.cpp): an OpenVDB file with one grid per light (a float
+    // grid of depths or a vec3 grid of incident light, on the lattice's nodes) and, as
+    // metadata, the settings they were built with and the key of the scene. Throws Io.
+    void write(const std::string& path, const Scene& scene, const LightCacheSettings& settings) const;
+    // Reads them for `scene`, which must have the key they were written with: InvalidArgument
+    // naming what differs otherwise; Format for a file that is not such caches, or corrupt;
+    // InvalidArgument when above the context's memory limit. `settings` receives theirs.
+    static std::shared_ptr<const LightCaches> read(const Context& context, const Scene& scene,
+                                                   const std::string& path, LightCacheSettings& settings);
+    // The lattice build() makes for light `index` of `scene`: nodes lo + spacing (i, j, k).
+    struct Shape {
+        LightCache::Kind kind;
+        double lo[3], spacing;
+        int dims[3];
+        size_t nodes() const { return size_t(dims[0]) * size_t(dims[1]) * size_t(dims[2]); }
+    };
+    static Shape shapeOf(const Scene& scene, const LightCacheSettings& settings, size_t index);
+
     // The cache of light `index`, or null for none.
     const LightCache* of(size_t index) const { return index < caches_.size() ? caches_[index].get() : nullptr; }
     size_t bytes() const { return bytes_; }
@@ -81,6 +109,8 @@ class LightCacheStore {
 public:
     static constexpr size_t kKept = 2;
     std::shared_ptr<const LightCaches> get(const Context& context, const Scene& scene, const LightCacheSettings& settings);
+    // Keeps `caches` (read from disk) as the scene's caches of `settings`, replacing any.
+    void adopt(const LightCacheSettings& settings, std::shared_ptr<const LightCaches> caches);
 
 private:
     std::mutex mutex_;

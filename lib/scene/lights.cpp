@@ -38,6 +38,11 @@ int sampleCdf(const double* cdf, int count, double u, double& within) {
 
 }  // namespace
 
+void EnvironmentLight::fingerprint(Hasher& h) const {
+    h.add('e').add(width_).add(height_).add(scale_).add(toWorld_).add(samples_);
+    h.bytes(rgb_.data(), rgb_.size() * sizeof(float));
+}
+
 EnvironmentLight::EnvironmentLight(int width, int height, std::vector<float> rgb, Rgb scale,
                                    Mat3 rotation, int samples)
     : width_(width), height_(height), rgb_(std::move(rgb)), scale_(scale), toWorld_(rotation),

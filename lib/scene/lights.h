@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/hash.h"
 #include "core/math.h"
 
 namespace lg {
@@ -28,6 +29,8 @@ public:
     virtual LightSample sample(Vec3 point, float u1, float u2) const = 0;
     // True when the light can never contribute (black colour or zero intensity).
     virtual bool isBlack() const = 0;
+    // Adds everything that defines the light (its kind, geometry, colour, map) to `h`.
+    virtual void fingerprint(Hasher& h) const = 0;
 };
 
 class DistantLight final : public Light {
@@ -38,6 +41,7 @@ public:
         return {toLight_, std::numeric_limits<double>::infinity(), irradiance_};
     }
     bool isBlack() const override { return irradiance_.isBlack(); }
+    void fingerprint(Hasher& h) const override { h.add('d').add(toLight_).add(irradiance_); }
 
 private:
     Vec3 toLight_;
@@ -50,6 +54,7 @@ public:
     PointLight(Vec3 position, Rgb intensity) : position_(position), intensity_(intensity) {}
     LightSample sample(Vec3 point, float, float) const override;
     bool isBlack() const override { return intensity_.isBlack(); }
+    void fingerprint(Hasher& h) const override { h.add('p').add(position_).add(intensity_); }
 
 private:
     Vec3 position_;
@@ -66,6 +71,7 @@ public:
     int samples() const override { return samples_; }
     LightSample sample(Vec3 point, float u1, float u2) const override;
     bool isBlack() const override { return black_; }
+    void fingerprint(Hasher& h) const override;
 
     // Radiance arriving from world direction `towards` (unit), and the pdf of sampling it.
     Rgb radiance(Vec3 towards) const;

@@ -247,6 +247,118 @@ static void log_callback_receives_messages(void** state) {
     lg_context_release(c);
 }
 
+/* Counts the log lines that say light caches were built, and those that say they were read. */
+typedef struct cache_log {
+    int built, read;
+} cache_log;
+
+static void count_cache_lines(void* user, int32_t level, const char* message) {
+    cache_log* log = (cache_log*)user;
+    (void)level;
+    if (strstr(message, "light caches:") && strstr(message, "built in")) ++log->built;
+    if (strstr(message, "light caches:") && strstr(message, "read from")) ++log->read;
+}
+
+static lg_scene* scene_with(lg_context* c, lg_volume* volume, lg_light* const* scene_lights, double density_scale) {
+    lg_scene* out = NULL;
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_float(p, "density_scale", density_scale));
+    LG_CHECK(lg_scene_create(c, volume, scene_lights, 2, p, &out));
+    lg_params_destroy(p);
+    return out;
+}
+
+static void light_caches_round_trip_through_a_file(void** state) {
+    /* A distant and an environment light: both kinds of cache. The scene built from scratch in
+     * another context renders bit for bit the same from the file, without building any cache. */
+    const int W = 40, H = 30;
+    char path[1024], other[1024];
+    test_image built = test_image_alloc(W, H), read = test_image_alloc(W, H);
+    lg_params* params = test_params();
+    lg_context* c = NULL;
+    lg_scene *fresh, *thicker, *relit, *elsewhere;
+    lg_light* moved[2];
+    lg_volume* smaller = NULL;
+    cache_log log = {0, 0};
+    FILE* f;
+    (void)state;
+    snprintf(path, sizeof path, "%s/light_caches.vdb", test_tmp_dir());
+    snprintf(other, sizeof other, "%s/light_caches_cut.vdb", test_tmp_dir());
+    LG_CHECK(lg_params_set_int(params, "samples", 2));
+    LG_CHECK(lg_params_set_int(params, "shadow_cache_resolution", 48));
+    test_render(ctx, scene, camera, params, &built);
+    LG_CHECK(lg_scene_write_light_caches(ctx, scene, params, path));
+
+    LG_CHECK(lg_context_create(&c));
+    LG_CHECK(lg_context_set_log_callback(c, count_cache_lines, &log, LG_LOG_INFO));
+    fresh = scene_with(c, cloud, lights, 6);
+    LG_CHECK(lg_scene_read_light_caches(c, fresh, path));
+    test_render(c, fresh, camera, params, &read);
+    assert_true(same_image(&built, &read));
+    assert_int_equal(log.read, 1);
+    assert_int_equal(log.built, 0);
+    /* Other cache settings are not the file's: that render builds its own. */
+    LG_CHECK(lg_params_set_int(params, "shadow_cache_resolution", 40));
+    test_render(c, fresh, camera, params, &read);
+    assert_int_equal(log.built, 1);
+
+    /* Another shadow medium, other lights, another density grid: refused, saying which. */
+    thicker = scene_with(c, cloud, lights, 7);
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, thicker, path), LG_ERROR_INVALID_ARGUMENT, "shadow medium");
+    {
+        lg_params* p = test_params();
+        LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, -0.2));
+        LG_CHECK(lg_light_create(c, "distant", p, &moved[0]));
+        lg_params_destroy(p);
+        moved[1] = lights[1];
+        relit = scene_with(c, cloud, moved, 6);
+        LG_EXPECT_ERROR(lg_scene_read_light_caches(c, relit, path), LG_ERROR_INVALID_ARGUMENT, "set of lights");
+        p = test_params();
+        LG_CHECK(lg_params_set_int(p, "resolution", 24));
+        LG_CHECK(lg_volume_create_procedural(c, "cloud", p, &smaller));
+        lg_params_destroy(p);
+        elsewhere = scene_with(c, smaller, lights, 6);
+        LG_EXPECT_ERROR(lg_scene_read_light_caches(c, elsewhere, path), LG_ERROR_INVALID_ARGUMENT, "density grid");
+    }
+
+    /* A file cut short, a file that is not caches, none at all; a memory limit below them. */
+    {
+        char buffer[1 << 16];
+        size_t n;
+        FILE* in = fopen(path, "rb");
+        assert_non_null(in);
+        n = fread(buffer, 1, sizeof buffer, in);
+        fclose(in);
+        f = fopen(other, "wb");
+        assert_non_null(f);
+        fwrite(buffer, 1, n / 2, f);
+        fclose(f);
+    }
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, fresh, other), LG_ERROR_FORMAT, "light_caches_cut.vdb");
+    LG_CHECK(lg_volume_write(cloud, other));
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, fresh, other), LG_ERROR_FORMAT, "not a LightGraph light-cache file");
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, fresh, "/nonexistent/caches.vdb"), LG_ERROR_IO, "nonexistent");
+    LG_CHECK(lg_context_set_memory_limit(c, 1000));
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, fresh, path), LG_ERROR_INVALID_ARGUMENT, "light caches");
+
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(c, NULL, path), LG_ERROR_INVALID_ARGUMENT, "scene");
+    LG_CHECK(lg_params_set_string(params, "shadow_cache", "off"));
+    LG_EXPECT_ERROR(lg_scene_write_light_caches(ctx, scene, params, path), LG_ERROR_INVALID_ARGUMENT, "shadow_cache = off");
+    LG_CHECK(lg_params_set_string(params, "shadow_cache", "on"));
+    LG_EXPECT_ERROR(lg_scene_write_light_caches(ctx, scene, params, "/nonexistent/caches.vdb"), LG_ERROR_IO, "nonexistent");
+
+    lg_scene_release(fresh);
+    lg_scene_release(thicker);
+    lg_scene_release(relit);
+    lg_scene_release(elsewhere);
+    lg_light_release(moved[0]);
+    lg_volume_release(smaller);
+    lg_context_release(c);
+    lg_params_destroy(params);
+    test_image_free(&built);
+    test_image_free(&read);
+}
+
 static void invalid_render_calls_are_refused(void** state) {
     test_image img = test_image_alloc(8, 8);
     lg_aov_buffer b[2];
@@ -311,6 +423,7 @@ int main(void) {
         cmocka_unit_test(emission_matches_closed_form),
         cmocka_unit_test(progress_reports_and_cancels),
         cmocka_unit_test(log_callback_receives_messages),
+        cmocka_unit_test(light_caches_round_trip_through_a_file),
         cmocka_unit_test(invalid_render_calls_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -199,6 +199,31 @@ def test_exrs_need_no_image_plugin_and_previews_name_the_missing_one(tmp_path):
     assert not (tmp_path / "y.exr").exists()  # refused before any work
 
 
+def test_light_caches_are_kept_in_a_file_between_runs(tmp_path):
+    caches = tmp_path / "caches.vdb"
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "render": {**SMALL_CLOUD["render"], "light_cache": str(caches)}})
+    first = run("render", scene, "-o", tmp_path / "a.exr", "-v")
+    assert first.returncode == 0, first.stderr
+    assert caches.stat().st_size > 0 and "light caches: read" not in first.stdout
+    second = run("render", scene, "-o", tmp_path / "b.exr", "-v")
+    assert second.returncode == 0, second.stderr
+    assert "light caches: read" in second.stdout, second.stdout
+    a, b = exr_channels(tmp_path / "a.exr"), exr_channels(tmp_path / "b.exr")
+    assert all(a[k].tobytes() == b[k].tobytes() for k in a)
+    # Another sun: the file is another scene's, so it is rebuilt (and says so).
+    relit = run("render", scene, "-o", tmp_path / "c.exr", "--set", "lights.0.direction=[0.5,-1,0.3]")
+    assert relit.returncode == 0, relit.stderr
+    assert "built for another set of lights" in relit.stderr and "rebuilding" in relit.stderr, relit.stderr
+    # A file that is not light caches is an error and stays as it was.
+    other = tmp_path / "ms.vdb"
+    made = run("bake", scene, "-o", other)
+    assert made.returncode == 0, made.stderr
+    before = other.read_bytes()
+    result = run("render", scene, "-o", tmp_path / "d.exr", "--set", f'render.light_cache="{other}"')
+    assert result.returncode == 1 and "not a LightGraph light-cache file" in result.stderr, result.stderr
+    assert other.read_bytes() == before
+
+
 def test_output_paths_are_checked_before_any_work(tmp_path):
     cache = tmp_path / "ms.vdb"
     scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"cache": str(cache)}})

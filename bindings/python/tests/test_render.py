@@ -131,3 +131,18 @@ def test_write_image_round_trips_through_openexr(context, reference_scene, tmp):
     preview = tmp / "frame.png"
     lg.write_image(preview, {"beauty": images["beauty"]}, context=context, exposure=1)
     assert preview.stat().st_size > 100
+
+
+def test_light_caches_written_and_read_render_the_same_frame(context, reference_scene, tmp):
+    scene, camera, msg = reference_scene
+    path = tmp / "caches.vdb"
+    scene.write_light_caches(path, context=context, **REFERENCE_RENDER)
+    volume, light = scene.volume, scene.lights[0]
+    fresh = lg.Scene(volume, [light], context=context)
+    fresh.read_light_caches(path, context=context)
+    a = render_reference(context, scene, camera, msg)
+    b = render_reference(context, fresh, camera, msg)
+    assert a["beauty"].tobytes() == b["beauty"].tobytes()
+    other = lg.Scene(volume, [light], density_scale=2.0, context=context)
+    with pytest.raises(lg.InvalidArgumentError, match="shadow medium"):
+        other.read_light_caches(path, context=context)

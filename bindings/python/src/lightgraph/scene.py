@@ -231,6 +231,21 @@ class Scene(Handle):
         self.lights = tuple(lights)
         self.shading = dict(shading)
 
+    def write_light_caches(self, path: "str | os.PathLike", *, context: Optional[Context] = None,
+                           **render: Any) -> None:
+        """Writes the light caches renders with these render parameters read (building them
+        first if no render or bake has), so another process can read them instead of building
+        its own: lg_scene_write_light_caches."""
+        ctx = resolve(context)
+        with lg_params("render", render) as p:
+            ctx.call(lib.lg_scene_write_light_caches, ctx.cdata, self.cdata, p, os.fsencode(path))
+
+    def read_light_caches(self, path: "str | os.PathLike", *, context: Optional[Context] = None) -> None:
+        """Reads light caches written for this scene (refused, saying what differs, for another
+        density grid, other lights or another shadow medium): lg_scene_read_light_caches."""
+        ctx = resolve(context)
+        ctx.call(lib.lg_scene_read_light_caches, ctx.cdata, self.cdata, os.fsencode(path))
+
     def __reduce__(self):
         return (_rebuild_scene, (self.volume, self.lights, self.shading))
 

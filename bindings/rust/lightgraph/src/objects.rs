@@ -224,6 +224,21 @@ impl Scene {
         })?;
         Ok(Scene::from_raw(raw))
     }
+
+    /// Writes the light caches renders with `params` (scope "render"; `None` for the defaults)
+    /// read for this scene, building them first if no render or bake has, so that another
+    /// process reads them with [`Scene::read_light_caches`] instead of building its own.
+    pub fn write_light_caches(&self, context: &Context, params: Option<&Params>, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        check(unsafe { sys::lg_scene_write_light_caches(context.raw(), self.raw, raw_or_null(params), path.as_ptr()) })
+    }
+
+    /// Reads light caches written for this scene; refused, saying what differs, when they were
+    /// built for another density grid, other lights or another shadow medium.
+    pub fn read_light_caches(&self, context: &Context, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        check(unsafe { sys::lg_scene_read_light_caches(context.raw(), self.raw, path.as_ptr()) })
+    }
 }
 
 handle!(

@@ -119,3 +119,21 @@ fn images_are_written() {
     let err = write_image(&ctx, dir.join("frame.png"), &mut images[1..], None).unwrap_err();
     assert_eq!(err.status(), Status::InvalidArgument);
 }
+
+#[test]
+fn light_caches_written_and_read_render_the_same_frame() {
+    let ctx = Context::new().unwrap();
+    let first = reference_scene(&ctx);
+    let path = tmp_dir().join("light_caches.vdb");
+    first.scene.write_light_caches(&ctx, Some(&render_params()), &path).unwrap();
+    let second = reference_scene(&ctx); // the same scene, built again: no caches yet
+    second.scene.read_light_caches(&ctx, &path).unwrap();
+    let a = render(&ctx, &first.scene, &first.camera, None, Some(&render_params()), WIDTH, HEIGHT, &[Aov::Beauty]).unwrap();
+    let b = render(&ctx, &second.scene, &second.camera, None, Some(&render_params()), WIDTH, HEIGHT, &[Aov::Beauty]).unwrap();
+    assert_eq!(bits(&a[0].data), bits(&b[0].data));
+    let smaller = Volume::procedural(&ctx, "cloud", Some(&Params::new().unwrap().set("resolution", 24).unwrap())).unwrap();
+    let other = Scene::new(&ctx, &smaller, &[], None).unwrap();
+    let err = other.read_light_caches(&ctx, &path).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidArgument);
+    assert!(err.to_string().contains("set of lights") || err.to_string().contains("density grid"), "{err}");
+}
