@@ -37,6 +37,7 @@ bench: deps build
 	bench/multiple_scattering.sh $(BUILD_DIR)
 	scripts/install-python-binding.sh $(BUILD_DIR)
 	.venv/bin/python bench/shadow_cache.py
+	.venv/bin/python bench/light_cache_file.py
 
 # The speed-accuracy trade against Mitsuba 3 (docs/trade.md; about 15 minutes, references cached).
 bench-trade: deps build

@@ -23,12 +23,16 @@ namespace lg::exr {
 
 namespace {
 
-Imf::Compression compressionNamed(const std::string& name) {
+const std::map<std::string, Imf::Compression>& compressions() {
     static const std::map<std::string, Imf::Compression> byName = {
         {"none", Imf::NO_COMPRESSION}, {"rle", Imf::RLE_COMPRESSION}, {"zip", Imf::ZIP_COMPRESSION},
         {"zips", Imf::ZIPS_COMPRESSION}, {"piz", Imf::PIZ_COMPRESSION}};
-    const auto found = byName.find(name);
-    if (found == byName.end()) fail(Status::InvalidArgument, "unknown EXR compression '" + name + "'");
+    return byName;
+}
+
+Imf::Compression compressionNamed(const std::string& name) {
+    const auto found = compressions().find(name);
+    if (found == compressions().end()) fail(Status::InvalidArgument, "unknown EXR compression '" + name + "'");
     return found->second;
 }
 
@@ -44,6 +48,8 @@ void addCaptureTime(Imf::Header& header) {
 }
 
 }  // namespace
+
+bool isCompression(const std::string& name) { return compressions().count(name) != 0; }
 
 bool isExrFile(const std::string& path) {
     std::ifstream file(path, std::ios::binary);

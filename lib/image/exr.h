@@ -18,10 +18,13 @@ struct OutputChannel {
 
 struct OutputHeader {
     bool half = false;
-    std::string compression;  // none, rle, zip, zips or piz (checked by the caller)
+    std::string compression;  // isCompression()
     std::string colorSpace;   // written as the "colorSpace" attribute unless empty
     const float* chromaticities = nullptr;  // rx ry gx gy bx by wx wy, or none
 };
+
+// The compressions write() knows, by the names the image parameter "compression" takes.
+bool isCompression(const std::string& name);
 
 // True when the first bytes of `path` are OpenEXR's magic number.
 bool isExrFile(const std::string& path);

@@ -67,8 +67,7 @@ void check(int status, const std::string& message) {
 
 void writeExr(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
               const ExrOptions& options) {
-    const char* allowed[] = {"none", "rle", "zip", "zips", "piz"};
-    if (std::find(std::begin(allowed), std::end(allowed), options.compression) == std::end(allowed))
+    if (!exr::isCompression(options.compression))
         fail(Status::InvalidArgument, "parameter 'compression' is '" + options.compression +
                                           "'; expected none, rle, zip, zips or piz");
     std::vector<std::string> names;
