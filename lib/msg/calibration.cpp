@@ -28,6 +28,7 @@ CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool e
     s.enabled = mode == "probes" || (mode == "auto" && escapeEnergy);
     s.probes = int(p.getInt("probes"));
     s.kernelProbes = int(p.getInt("probe_kernel"));
+    s.directionalProbes = int(p.getInt("directional_probes"));
     s.step = p.getFloat("probe_step");
     const std::string weighting = p.getString("probe_weighting");
     if (weighting != "visible" && weighting != "mass")
@@ -301,10 +302,12 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     ProbeSet out;
     const auto& density = *lights.volume->grids().density;
     const ActiveRegion region(density);
-    const int n = settings.probes;
+    const int n = settings.probesFor(lights.shading.phase);
     if (region.empty() || n <= 0 || (lights.lights.empty() && !lights.emits())) return out;
     const float densityMax = maxActiveValue(density);
     const size_t count = static_cast<size_t>(n);
+    context.checkMemory(double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + 1),
+                        "the bake's " + std::to_string(n) + " probes");
     std::vector<Vec3> positions(count);
     std::vector<Rgb> first(count), second(count), direct(count);
     std::vector<Vec3> flux(count);
@@ -382,7 +385,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const auto ballRadius = [&](double probesInBall) {
         return std::cbrt(3 * activeVolume * probesInBall / double(n) / (4 * kPi));
     };
-    const double kernel = double(settings.kernelProbes);
+    const double kernel = double(settings.kernelProbesFor(shading.phase));
     const double radius = std::max(ballRadius(kernel),
                                    std::min(grid.grid->voxelSize().x(), ballRadius(kMaxBallProbes * kernel)));
 

@@ -74,6 +74,9 @@ struct CalibrationSettings {
     bool enabled = true;
     int probes = 16384;        // probe positions; each is estimated by two independent walks
     int kernelProbes = 192;    // probes under the correction kernel, on average
+    // With an anisotropic phase, probes and kernelProbes times this (the same kernel radius): the
+    // directional term is fitted to the probes' flux estimates, noisier than their fluence.
+    int directionalProbes = 4;
     double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
     double step = 2;           // free-flight and shadow-ray step, in density voxels
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
@@ -81,6 +84,12 @@ struct CalibrationSettings {
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
     float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
     uint32_t seed = 0;
+
+    // The probes and the probes under the kernel that a bake through `phase` uses.
+    int probesFor(const Phase& phase) const { return phase.isotropic() ? probes : probes * directionalProbes; }
+    int kernelProbesFor(const Phase& phase) const {
+        return phase.isotropic() ? kernelProbes : kernelProbes * directionalProbes;
+    }
 
     // "auto" decides by the energy model: probes for escape, none for conserve (the original's).
     static CalibrationSettings fromParams(const ParamReader& params, bool escapeEnergy);

@@ -77,7 +77,7 @@ public:
         const Phase& phase = msg.scene().shading.phase;
         if (msg.grid().flux && !phase.isotropic()) {
             flux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().flux);
-            meanCosine_ = phase.meanCosine();
+            phase_ = phase;
         }
     }
 
@@ -111,22 +111,12 @@ public:
         return flux_ ? isotropic * directional(world, view) : isotropic;
     }
     // That factor alone, for light scattered at `world` to travel along ω = −view (1 without the
-    // flux grid): the light's directional lobe, scattered by the phase, as a von Mises–Fisher
-    // lobe about F: κ e^{κ ω·F/|F|} / sinh κ, whose mean cosine A(κ) = coth κ − 1/κ is the light's
-    // |F|/φ times the phase's ḡ (convolution multiplies mean cosines). It averages to 1 over the
-    // sphere, is 1 + 3 ḡ ω · F/φ to first order, and stays positive and peaked where the light
-    // is strongly directional (a truncated first-order expansion would go negative there).
+    // flux grid): Phase::directionalFactor of the flux ratio there.
     float directional(const openvdb::Vec3d& world, const Vec3& view) const {
         if (!flux_) return 1.0f;
         const openvdb::Vec3s r = flux_->sample(world * inverseVoxel_);
         const double along = -(r.x() * view.x + r.y() * view.y + r.z() * view.z);  // ω · F/φ
-        const double magnitude = std::sqrt(double(r.lengthSqr()));
-        const double a = std::min(std::fabs(meanCosine_) * magnitude, 0.95);
-        if (!(a > 1e-4)) return float(1 + 3 * meanCosine_ * along);
-        const double kappa = a * (3 - a * a) / (1 - a * a);  // A⁻¹(a), Banerjee et al.'s approximation
-        const double cosine = (meanCosine_ < 0 ? -along : along) / magnitude;
-        // κ e^{κc} / sinh κ = 2κ e^{κ(c − 1)} / (1 − e^{−2κ}), without overflow.
-        return float(2 * kappa * std::exp(kappa * (cosine - 1)) / -std::expm1(-2 * kappa));
+        return float(phase_.directionalFactor(std::sqrt(double(r.lengthSqr())), along));
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
@@ -194,7 +184,7 @@ private:
     const DensityResponse& response_;
     float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup
     std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups
-    double meanCosine_ = 0;  // the phase's ḡ
+    Phase phase_;  // the scene's, with the flux grid
 };
 
 }  // namespace lg

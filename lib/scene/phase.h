@@ -4,6 +4,7 @@
 // travel). Header-only value type, free of dependencies like core/math.h.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/math.h"
@@ -42,6 +43,30 @@ struct Phase {
     }
     // p / p_isotropic = 4π p: the factor that turns an isotropic estimate into this phase's.
     float relativeToIsotropic(double cosTheta) const { return float(4 * kPi * evaluate(cosTheta)); }
+
+    // The view dependence of multiply scattered light scattered once more by this phase, for the
+    // light leaving along ω, where ω · F/φ = `along` and |F/φ| = `fluxRatio` (> 0; F the light's
+    // net flux, φ its fluence): each HG lobe g turns the light's directional part into a von
+    // Mises–Fisher lobe about F whose mean cosine is g |F|/φ (convolution multiplies mean
+    // cosines), and the lobes mix by their weights. It averages to 1 over ω. Lobe by lobe rather
+    // than with the mix's ḡ: one lobe of mean cosine ḡ drops what a backward lobe returns towards
+    // the light (two-lobe plume, docs/trade.md: MS energy ×1.18 → ×1.13).
+    double directionalFactor(double fluxRatio, double along) const {
+        if (backWeight == 0) return lobeFactor(forward, fluxRatio, along);
+        if (backWeight == 1) return lobeFactor(back, fluxRatio, along);
+        return (1 - backWeight) * lobeFactor(forward, fluxRatio, along) + backWeight * lobeFactor(back, fluxRatio, along);
+    }
+    // One lobe's: κ e^{κ c} / sinh κ with c = ω · F̂ (−ω · F̂ for g < 0) and A(κ) = coth κ − 1/κ =
+    // |g| |F|/φ (capped at 0.95); 1 + 3 g ω · F/φ to first order, and positive and peaked where
+    // the light is strongly directional, where a truncated expansion would go negative.
+    static double lobeFactor(double g, double fluxRatio, double along) {
+        const double a = std::min(std::fabs(g) * fluxRatio, 0.95);
+        if (!(a > 1e-4)) return 1 + 3 * g * along;
+        const double kappa = a * (3 - a * a) / (1 - a * a);  // A⁻¹(a), Banerjee et al.'s approximation
+        const double cosine = (g < 0 ? -along : along) / fluxRatio;
+        // κ e^{κc} / sinh κ = 2κ e^{κ(c − 1)} / (1 − e^{−2κ}), without overflow.
+        return 2 * kappa * std::exp(kappa * (cosine - 1)) / -std::expm1(-2 * kappa);
+    }
 
     // A direction of travel after scattering light that travelled along unit `from`, with density
     // evaluate(from · result): `pick` chooses the lobe, u1 and u2 the cosine and the azimuth.

@@ -638,7 +638,7 @@ static double mean_multiple(const lg_scene* s, const lg_msg* m, const double fro
 /* With a forward-scattering phase the bake records the light's angular moments: seen looking
  * into the light (the camera downstream of the sun) the cloud's multiple scattering gains on
  * the view from the sun's side by far more than with the isotropic phase; the moments survive
- * the MSG cache bit for bit. */
+ * the MSG cache bit for bit. Such a bake traces directional_probes (4) times the probes. */
 static void anisotropic_multiple_scattering_follows_the_view(void** state) {
     const double n = sqrt(0.25 + 1 + 0.09);
     const double downstream[3] = {0.5 / n, -1 / n, -0.3 / n}, upstream[3] = {-0.5 / n, 1 / n, 0.3 / n};
@@ -648,9 +648,22 @@ static void anisotropic_multiple_scattering_follows_the_view(void** state) {
     lg_graph* g = graph_of(ctx, forward, 4, 0);
     lg_msg *m = NULL, *back = NULL;
     char path[1024];
-    double isotropic_gain, forward_gain;
+    double isotropic_gain, forward_gain, probes = 0;
+    lg_params* p = test_params();
     (void)state;
     LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    LG_CHECK(lg_msg_quality(m, "probes", &probes));
+    assert_true(probes == 4 * 16384);
+    LG_CHECK(lg_params_set_int(p, "directional_probes", 1));
+    LG_CHECK(lg_params_set_int(p, "probes", 1000));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &back));
+    LG_CHECK(lg_msg_quality(back, "probes", &probes));
+    assert_true(probes == 1000);
+    lg_msg_release(back);
+    back = NULL;
+    LG_CHECK(lg_params_set_int(p, "directional_probes", 0));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, g, NULL, p, &back), LG_ERROR_INVALID_ARGUMENT, "'directional_probes'");
+    lg_params_destroy(p);
     isotropic_gain = mean_multiple(scene, msg, downstream, 4, a) / mean_multiple(scene, msg, upstream, 4, a);
     forward_gain = mean_multiple(forward, m, downstream, 4, a) / mean_multiple(forward, m, upstream, 4, a);
     print_message("downstream / upstream multiple scattering: isotropic %.3f, g = 0.85 %.3f\n", isotropic_gain,

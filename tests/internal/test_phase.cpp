@@ -1,6 +1,7 @@
 // The phase function (scene/phase.h): Henyey–Greenstein lobes and their mix integrate to one,
 // g = 0 is 1/(4π), the mean cosine is g, and sampling draws directions with the density that
-// evaluate() gives (a histogram in cos θ against the closed-form CDF over each bin).
+// evaluate() gives (a histogram in cos θ against the closed-form CDF over each bin), and the
+// directional factor of multiply scattered light averages to one.
 #include <cmath>
 #include <vector>
 
@@ -81,6 +82,32 @@ void samples_follow_the_density(void**) {
     }
 }
 
+// The directional factor of multiply scattered light (the MSG lookup's view dependence): it
+// averages to 1 over the sphere for every flux ratio, is 1 without flux, positive, peaks along
+// the flux for forward lobes and against it for backward ones, and a two-lobe phase is the mix
+// of its lobes' factors (not one lobe of the mean cosine).
+void directional_factor_averages_to_one(void**) {
+    for (const lg::Phase& p : kPhases) {
+        if (p.isotropic()) continue;
+        for (double m : {1e-6, 0.05, 0.3, 0.7, 1.0}) {
+            // ω · F/φ = m c with c = ω · F̂; the mean over ω is ½ ∫ f dc.
+            const double mean = overSphere([&](double c) { return p.directionalFactor(m, m * c); }, 200000) / (4 * lg::kPi);
+            assert_true(std::fabs(mean - 1) < 1e-4);
+            for (double c = -1; c <= 1; c += 0.125) assert_true(p.directionalFactor(m, m * c) > 0);
+            if (p.backWeight == 0 && m > 0.01)
+                assert_true((p.forward > 0) == (p.directionalFactor(m, m) > p.directionalFactor(m, -m)));
+        }
+        assert_true(std::fabs(p.directionalFactor(0, 0) - 1) < 1e-12);
+    }
+    const lg::Phase mix{0.8, -0.4, 0.3};
+    const double m = 0.6, along = -0.5 * m;
+    assert_true(std::fabs(mix.directionalFactor(m, along) - (0.7 * lg::Phase::lobeFactor(0.8, m, along) +
+                                                             0.3 * lg::Phase::lobeFactor(-0.4, m, along))) < 1e-12);
+    // Seen against the flux the backward lobe returns light one lobe of mean cosine ḡ would not.
+    const lg::Phase single{mix.meanCosine(), 0, 0};
+    assert_true(mix.directionalFactor(m, -m) > single.directionalFactor(m, -m));
+}
+
 }  // namespace
 
 int main() {
@@ -88,6 +115,7 @@ int main() {
         cmocka_unit_test(isotropic_is_one_over_four_pi),
         cmocka_unit_test(lobes_integrate_to_one_with_mean_cosine_g),
         cmocka_unit_test(samples_follow_the_density),
+        cmocka_unit_test(directional_factor_averages_to_one),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -66,23 +66,22 @@ def test_multiple_scattering_matches_the_path_traced_reference(name):
 @pytest.mark.parametrize("name", ["cloud_g85", "cloud_back_g85"])
 def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name):
     """The study's cloud at anisotropy 0.85, lit from the camera's side and from behind: the MSG's
-    directional term (MsgGrid::flux) must keep the MS energy within 0.75-1.25 either way (an
+    directional term (MsgGrid::flux) must keep the MS energy within 0.75-1.15 either way (an
     isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90, bench/trade/held_out.py).
-    Wider than the isotropic scenes' 0.85-1.15: at 64x36 the probes' noise alone moves these
-    energies by up to 0.2 (graph and bake seeds 0-3, 2026-12-18: 0.81-1.01 on cloud_g85 and
-    0.88-1.00 on cloud_back_g85; the build before the probes' faster placement, the same
-    distribution, gave 0.85-1.01 and 0.89-0.94; docs/trade.md).
-    The in-volume errors are far from the isotropic targets (0.40 / 0.39 at 160x90; docs/trade.md):
-    bounded here at 0.55 MS and 0.45 full so a regression shows (seeds 0-3: 0.30-0.51)."""
+    Measured over graph and bake seeds 0-3 (2026-12-18, directional_probes 4): energy
+    0.81-0.87 on cloud_g85 (its known shortfall: seen from the sun's side the lobe returns too
+    little light) and 0.96-1.02 on cloud_back_g85; MS error 0.26-0.30 and 0.22-0.24, full
+    0.23-0.26 and 0.19-0.21. Bounded at 0.40 MS and 0.35 full, which the bake with a quarter
+    of the probes (0.30-0.51 MS, energies 0.81-1.01) did not always meet (docs/trade.md)."""
     ref = reference(name)
     ms, beauty, mask, msg = render(name, ref)
     energy = ms[mask].mean() / ref["ms"][mask].mean()
     ms_error = rel_error(ms, ref["ms"], ref["ms_std"], mask)
     full_error = rel_error(beauty, ref["full"], ref["full_std"], mask)
     print(f"{name}: MS energy x{energy:.3f}, MS error {ms_error:.3f}, full error {full_error:.3f}")
-    assert 0.75 <= energy <= 1.25
-    assert ms_error <= 0.55
-    assert full_error <= 0.45
+    assert 0.75 <= energy <= 1.15
+    assert ms_error <= 0.40
+    assert full_error <= 0.35
 
 
 def test_without_calibration_the_held_out_energy_is_off():
