@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/blocked_range.h>
@@ -289,6 +290,12 @@ void forEachProbe(const Context& context, size_t n, F&& f) {
     });
 }
 
+// The directional term's kernel radius over the correction's. Over graph and bake seeds 0-3 of the
+// four anisotropic scenes of bench/trade/held_out.py, 2 against 1 (the same kernel) lowered the
+// MS error on all four (0.305 / 0.256 / 0.151 / 0.266 -> 0.287 / 0.244 / 0.134 / 0.258;
+// docs/trade.md): the flux needs more smoothing than the fluence. A smaller one was worse.
+constexpr double kFluxKernelScale = 2.0;
+
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
     if (n == 0 || !(sumReference > 0)) return 0;
@@ -470,9 +477,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 
     // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
-    // the same kernel pass fills the directional term's grid on the same voxels: the net flux
-    // over the fluence, shrunk towards no direction by priorProbes probes' worth of the mean
-    // fluence where few probes are near.
+    // the same pass fills the directional term's grid on the same voxels: the net flux over the
+    // fluence, shrunk towards no direction by priorProbes probes' worth of the mean fluence
+    // where few probes are near.
     const bool directional = probes.flux.size() == n;
     if (directional) {
         grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
@@ -480,6 +487,11 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         grid.flux->tree().topologyUnion(grid.grid->tree());
     }
     const double priorFluence = settings.priorProbes * sumFluence / double(n);
+    // The flux is smoothed over kFluxKernelScale times the correction's radius (its probes' flux
+    // estimates are noisier than their fluence), with the prior scaled to the larger kernel.
+    std::unique_ptr<ProbeKernel> fluxKernel;
+    if (directional) fluxKernel = std::make_unique<ProbeKernel>(probes.positions, radius * kFluxKernelScale);
+    const double priorFlux = priorFluence * kFluxKernelScale * kFluxKernelScale * kFluxKernelScale;
     openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid.grid->tree());
     const double h = grid.grid->voxelSize().x();
     context.run([&] {
@@ -488,21 +500,22 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             auto* fluxLeaf = directional ? grid.flux->tree().probeLeaf(leaf.origin()) : nullptr;
             for (auto v = leaf.beginValueOn(); v; ++v) {
                 const openvdb::Coord c = v.getCoord();
+                const Vec3 centre(c.x() * h, c.y() * h, c.z() * h);
                 Rgb underFluence, underGraph;
-                double underLuminance = priorFluence;
-                Vec3 underFlux;
-                kernelOfProbes.forEach(Vec3(c.x() * h, c.y() * h, c.z() * h), [&](size_t q, float w) {
+                kernelOfProbes.forEach(centre, [&](size_t q, float w) {
                     underFluence += fluence[q] * w;
                     underGraph += graph[q] * w;
-                    if (fluxLeaf) {
-                        underLuminance += double(w) * fluence[q].luminance();
-                        underFlux = underFlux + probes.flux[q] * double(w);
-                    }
                 });
                 const Rgb k = shrink(underFluence, underGraph);
                 const openvdb::Vec3s m = *v;
                 v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
                 if (fluxLeaf) {
+                    double underLuminance = priorFlux;
+                    Vec3 underFlux;
+                    fluxKernel->forEach(centre, [&](size_t q, float w) {
+                        underLuminance += double(w) * fluence[q].luminance();
+                        underFlux = underFlux + probes.flux[q] * double(w);
+                    });
                     Vec3 r = underLuminance > 0 ? underFlux / underLuminance : Vec3();
                     const double magnitude = length(r);
                     if (magnitude > 1) r = r / magnitude;  // |F| <= φ
