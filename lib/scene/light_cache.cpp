@@ -1,6 +1,7 @@
 #include "scene/light_cache.h"
 
 #include <chrono>
+#include <memory>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -74,6 +75,42 @@ std::vector<uint8_t> nodesNearDensity(const openvdb::BoolGrid& mask, const Latti
     return near;
 }
 
+// Counts of nodes near the density (nodesNearDensity) in any box of nodes, in O(1): a summed
+// table over (i, j, k). The distant sweep asks it whether a node's march can meet density.
+class NearNodeCounts {
+public:
+    NearNodeCounts(const std::vector<uint8_t>& near, const LatticeShape& s) {
+        for (int a = 0; a < 3; ++a) dims_[a] = s.dims[a] + 1;  // a row and column of zeros in front
+        sums_.assign(size_t(dims_[0]) * dims_[1] * dims_[2], 0);
+        for (int k = 1; k < dims_[2]; ++k)
+            for (int j = 1; j < dims_[1]; ++j)
+                for (int i = 1; i < dims_[0]; ++i) {
+                    const uint32_t own = near[(size_t(k - 1) * s.dims[1] + (j - 1)) * s.dims[0] + (i - 1)];
+                    at(i, j, k) = own + at(i - 1, j, k) + at(i, j - 1, k) + at(i, j, k - 1) - at(i - 1, j - 1, k) -
+                                  at(i - 1, j, k - 1) - at(i, j - 1, k - 1) + at(i - 1, j - 1, k - 1);
+                }
+    }
+    // Whether a node in [from, to] (inclusive, clamped to the lattice) is near the density.
+    bool any(const int from[3], const int to[3]) const {
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::max(from[a], 0);
+            hi[a] = std::min(to[a], dims_[a] - 2) + 1;
+            if (lo[a] >= hi[a]) return false;
+        }
+        const uint32_t n = at(hi[0], hi[1], hi[2]) - at(lo[0], hi[1], hi[2]) - at(hi[0], lo[1], hi[2]) -
+                           at(hi[0], hi[1], lo[2]) + at(lo[0], lo[1], hi[2]) + at(lo[0], hi[1], lo[2]) +
+                           at(hi[0], lo[1], lo[2]) - at(lo[0], lo[1], lo[2]);
+        return n > 0;
+    }
+
+private:
+    uint32_t& at(int i, int j, int k) { return sums_[(size_t(k) * dims_[1] + j) * dims_[0] + i]; }
+    uint32_t at(int i, int j, int k) const { return sums_[(size_t(k) * dims_[1] + j) * dims_[0] + i]; }
+    int dims_[3];
+    std::vector<uint32_t> sums_;
+};
+
 // Where the ray p + d t (index space) leaves the box [lo, hi]: the largest t, or 0 when outside.
 double exitDistance(const double p[3], const openvdb::Vec3d& d, const double lo[3], const double hi[3]) {
     double tExit = kFarDistance;
@@ -111,7 +148,10 @@ public:
 
     // A distant light: slabs swept from the light's side along the dominant index axis of its
     // direction; each node marches kSweepSlabs slabs exactly, then reads the depth upstream.
-    void sweepDistant(Lattice<float>& depth, Vec3 toLight) {
+    // A march whose nodes around it (one more on every side: a density voxel's trilinear reach
+    // is under one node spacing) hold no node near the density would sample only zeros, and is
+    // skipped: its depth is 0 either way, bit for bit.
+    void sweepDistant(Lattice<float>& depth, Vec3 toLight, const NearNodeCounts& near) {
         openvdb::Vec3d d = map_.direction(toLight);
         d.normalize();
         int a = 0;
@@ -141,8 +181,9 @@ public:
                             depth.node(node[0], node[1], node[2], p);
                             float value = 0;
                             if (k > 0) {
-                                value = float(marchDepth(density, mapping_, p, d, length, 1.0 / kSamplesPerVoxel,
-                                                         map_.worldPerIndex));
+                                if (meetsDensity(depth, p, d, length, near))
+                                    value = float(marchDepth(density, mapping_, p, d, length, 1.0 / kSamplesPerVoxel,
+                                                             map_.worldPerIndex));
                                 value += upstreamDepth(depth, p, d, length, a, b, c, target);
                             }
                             depth.at(node[0], node[1], node[2]) = value;
@@ -218,6 +259,20 @@ public:
     }
 
 private:
+    // Whether the segment p + d t, t in [0, length] (index space), has a node near the density
+    // within one node of the lattice cells it crosses.
+    static bool meetsDensity(const Lattice<float>& depth, const double p[3], const openvdb::Vec3d& d, double length,
+                             const NearNodeCounts& near) {
+        int from[3], to[3];
+        for (int a = 0; a < 3; ++a) {
+            const double u0 = (p[a] - depth.lo(a)) / depth.spacing();
+            const double u1 = (p[a] + d[a] * length - depth.lo(a)) / depth.spacing();
+            from[a] = int(std::floor(std::min(u0, u1))) - 1;
+            to[a] = int(std::ceil(std::max(u0, u1))) + 1;
+        }
+        return near.any(from, to);
+    }
+
     // The depth at the point where the ray from node p reaches slab `target`: bilinear in that
     // slab, 0 when the ray has left the lattice (no density lies beyond it).
     static float upstreamDepth(const Lattice<float>& depth, const double p[3], const openvdb::Vec3d& d, double length,
@@ -279,7 +334,7 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     const LatticeShape shadowShape = shapeOver(*grids.density, settings.resolution);
     const LatticeShape environmentShape = shapeOver(*grids.density, settings.environmentResolution);
     double bytes = 0, work = 0;
-    bool needsShadowMask = false, needsEnvironmentMask = false;
+    bool needsShadowMask = false, needsEnvironmentMask = false, needsCounts = false;
     for (const auto& light : scene.lights) {
         if (dynamic_cast<const EnvironmentLight*>(light.get())) {
             bytes += double(environmentShape.nodes()) * (sizeof(Rgb) + 1);
@@ -288,10 +343,12 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
         } else {
             bytes += double(shadowShape.nodes()) * sizeof(float);
             work += double(shadowShape.nodes());
-            needsShadowMask = needsShadowMask || dynamic_cast<const PointLight*>(light.get()) != nullptr;
+            needsShadowMask = true;
+            needsCounts = needsCounts || dynamic_cast<const DistantLight*>(light.get()) != nullptr;
         }
     }
     if (needsShadowMask) bytes += double(shadowShape.nodes());
+    if (needsCounts) bytes += double(shadowShape.nodes()) * sizeof(uint32_t);  // about, while building
     context.checkMemory(bytes, "the light caches (" + std::to_string(scene.lights.size()) + " lights, " +
                                    megabytes(bytes) + "; shadow_cache = off, a render and bake parameter, works without them)");
 
@@ -300,6 +357,8 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     std::vector<uint8_t> shadowNear, environmentNear;
     if (needsShadowMask) shadowNear = nodesNearDensity(*grids.densityMask, shadowShape);
     if (needsEnvironmentMask) environmentNear = nodesNearDensity(*grids.densityMask, environmentShape);
+    std::unique_ptr<NearNodeCounts> shadowCounts;
+    if (needsCounts) shadowCounts = std::make_unique<NearNodeCounts>(shadowNear, shadowShape);
     for (const auto& light : scene.lights) {
         auto cache = std::make_unique<LightCache>();
         if (dynamic_cast<const EnvironmentLight*>(light.get())) {
@@ -310,7 +369,7 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
         } else {
             cache->depth = Lattice<float>(shadowShape.lo, shadowShape.spacing, shadowShape.dims);
             if (dynamic_cast<const DistantLight*>(light.get()))
-                builder.sweepDistant(cache->depth, light->sample({0, 0, 0}, 0, 0).toLight);
+                builder.sweepDistant(cache->depth, light->sample({0, 0, 0}, 0, 0).toLight, *shadowCounts);
             else
                 builder.marchPoint(cache->depth, *light, shadowNear);
             out->bytes_ += cache->depth.bytes();

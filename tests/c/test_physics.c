@@ -144,6 +144,51 @@ static void single_scattering_of_slab_under_distant_light(void** state) {
     lg_volume_release(slab);
 }
 
+/* Two such slabs (z in [0, 1] and [3, 4], empty space between), the sun overhead, seen from
+ * below: every path from the sun to the camera crosses both, so single scattering is
+ * albedo * E / (4 pi) * (tau1 + tau2) e^{-(tau1 + tau2)}. The light cache's sweep skips the
+ * marches in the gap and must carry the upper slab's depth across it (without, the lower slab
+ * would be lit as if unshadowed: x1.9). */
+static void slab_shadowed_across_empty_space(void** state) {
+    const double h = 1.0 / 16;
+    const int nx = 128, ny = 16, nz = 64;
+    float* data = (float*)calloc((size_t)nx * ny * nz, sizeof(float));
+    double origin[3], single;
+    lg_volume* slabs = NULL;
+    lg_camera* camera = NULL;
+    lg_params* p = test_params();
+    lg_params* params = fine_render_params(16);
+    lg_light* overhead = make_distant(0, 0, -1, 2.0);
+    int i, j, k, mode;
+    (void)state;
+    assert_non_null(data);
+    for (k = 0; k < nz; ++k)
+        if (k < 16 || k >= 48)
+            for (j = 0; j < ny; ++j)
+                for (i = 0; i < nx; ++i) data[((size_t)k * ny + j) * nx + i] = 1.0f;
+    origin[0] = -(nx - 1) * h / 2;
+    origin[1] = -(ny - 1) * h / 2;
+    origin[2] = 0.5 * h;
+    LG_CHECK(lg_volume_create_dense(ctx, data, NULL, nx, ny, nz, h, origin, &slabs));
+    free(data);
+    LG_CHECK(lg_params_set_float3(p, "position", 0, 0, -5));
+    LG_CHECK(lg_params_set_float3(p, "look_at", 0, 0, 0));
+    LG_CHECK(lg_params_set_float(p, "fov", 2));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    lg_params_destroy(p);
+    for (mode = 0; mode < 2; ++mode) {
+        lg_scene* scene = make_scene(slabs, overhead, 0.5, 0.5, 1);
+        set_mode(params, mode);
+        render_centre(scene, camera, params, &single, NULL);
+        assert_close(single, 0.5 * 2.0 / (4 * PI) * 2 * exp(-2.0), 0.01, shadow_modes[mode]);
+        lg_scene_release(scene);
+    }
+    lg_light_release(overhead);
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slabs);
+}
+
 /* Henyey-Greenstein p(cos theta) for the angle between the light's travel and the scattered light's. */
 static double henyey_greenstein(double g, double cos_theta) {
     const double d = 1 + g * g - 2 * g * cos_theta;
@@ -395,6 +440,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(transmittance_of_homogeneous_slab),
         cmocka_unit_test(single_scattering_of_slab_under_distant_light),
+        cmocka_unit_test(slab_shadowed_across_empty_space),
         cmocka_unit_test(anisotropic_single_scattering_of_slab),
         cmocka_unit_test(anisotropy_is_validated),
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
