@@ -45,6 +45,18 @@ openvdb::CoordBBox nodeBox(const int dims[3]) {
     return openvdb::CoordBBox(openvdb::Coord(0, 0, 0), openvdb::Coord(dims[0] - 1, dims[1] - 1, dims[2] - 1));
 }
 
+// The most nodes a grid with values only on those nodes holds: the leaves and internal nodes
+// (of 128³ and 4096³ voxels) that the box from the origin touches.
+VdbLayout::Nodes nodesOnLattice(const int dims[3]) {
+    uint64_t leaves = 1, lower = 1, upper = 1;
+    for (int a = 0; a < 3; ++a) {
+        leaves *= uint64_t(dims[a] + 7) / 8;
+        lower *= uint64_t(dims[a] + 127) / 128;
+        upper *= uint64_t(dims[a] + 4095) / 4096;
+    }
+    return {leaves, lower + upper};
+}
+
 template <typename GridT, typename T>
 typename GridT::Ptr toGrid(const Lattice<T>& lattice, const T* values) {
     const int dims[3] = {lattice.dim(0), lattice.dim(1), lattice.dim(2)};
@@ -189,6 +201,14 @@ std::shared_ptr<const LightCaches> LightCaches::read(const Context& context, con
         try {
             if (!file.hasGrid(name)) fail(Status::Format, "'" + path + "' has no grid '" + name + "'");
             if (!layout.checked(name)) fail(Status::Format, where + " is not a grid LightGraph can check");
+            // Refused before it is read: more nodes than any grid on this lattice holds.
+            const VdbLayout::Nodes most = nodesOnLattice(shape.dims), held = layout.nodes.at(name);
+            if (held.leaves > most.leaves || held.internal > most.internal)
+                fail(Status::Format, where + " holds " + std::to_string(held.leaves) + " leaf and " +
+                                         std::to_string(held.internal) + " internal nodes, more than a grid on its " +
+                                         std::to_string(shape.dims[0]) + "x" + std::to_string(shape.dims[1]) + "x" +
+                                         std::to_string(shape.dims[2]) + " lattice can (" + std::to_string(most.leaves) +
+                                         " and " + std::to_string(most.internal) + ")");
             base = file.readGrid(name);
         } catch (const Error&) {
             throw;

@@ -148,6 +148,8 @@ public:
         : in_(in, end, label, "the grid"), layout_(layout), half_(half && layout.halfBytes > 0),
           compression_(compression) {}
 
+    VdbLayout::Nodes counted;
+
     void walk() {
         nodes();
         // A grid written by OpenVDB ends where its last node does: anything else means this
@@ -173,7 +175,12 @@ private:
             in_.readBytes(origin.data(), sizeof origin, "a root child's origin");
             std::vector<uint16_t>& leaves = roots[origin];
             leaves.clear();
-            internal(5, [&] { internal(4, [&] { leaves.push_back(mask(9, "a leaf's value mask")); }); });
+            internal(5, [&] {
+                internal(4, [&] {
+                    leaves.push_back(mask(9, "a leaf's value mask"));
+                    ++counted.leaves;
+                });
+            });
         }
         for (const auto& [origin, leaves] : roots)
             for (const uint16_t active : leaves) {
@@ -186,6 +193,7 @@ private:
     // An internal node of 2^(3·log2Dim) entries: child mask, value mask, its values, its children.
     template <typename Child>
     void internal(int log2Dim, Child child) {
+        ++counted.internal;
         const uint32_t size = 1u << (3 * log2Dim);
         std::vector<uint64_t> childMask(size / 64);
         in_.readBytes(childMask.data(), size / 8, "an internal node's child mask");
@@ -415,7 +423,10 @@ VdbLayout checkVdbLayout(const std::string& path, const std::vector<std::string>
             const auto halfMeta = meta.getMetadata<openvdb::BoolMetadata>(openvdb::GridBase::META_SAVE_HALF_FLOAT);
             if (halfMeta ? halfMeta->value() != gd.saveFloatAsHalf() : gd.saveFloatAsHalf())
                 fail(Status::Format, label + ": its half-float flags disagree");
-            GridWalker(in, uint64_t(gd.getEndPos()), label, layout, gd.saveFloatAsHalf(), compression).walk();
+            GridWalker walker(in, uint64_t(gd.getEndPos()), label, layout, gd.saveFloatAsHalf(), compression);
+            walker.walk();
+            layoutOut.nodes[gd.gridName()] = walker.counted;
+            layoutOut.nodes[name] = walker.counted;
         }
     } catch (const Error&) {
         throw;

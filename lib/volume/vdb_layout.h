@@ -6,6 +6,8 @@
 // the grid has left, reading no voxel data.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,6 +19,13 @@ struct VdbLayout {
     // types, point grids, instances, grids not asked for. Their trees must not be read.
     std::set<std::string> unchecked;
     bool checked(const std::string& grid) const { return unchecked.count(grid) == 0; }
+
+    // The nodes each checked grid's tree holds (by both names): what reading it allocates, so a
+    // reader that knows how large a grid can be refuses a larger one before reading it.
+    struct Nodes {
+        uint64_t leaves = 0, internal = 0;  // leaf nodes (8³); internal nodes (16³ and 32³)
+    };
+    std::map<std::string, Nodes> nodes;
 };
 
 // Checks the file's header, descriptors and every grid's metadata, and walks the trees of the

@@ -63,6 +63,19 @@ const uint32_t kCompressions[] = {
     openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK, openvdb::io::COMPRESS_BLOSC,
     openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK};
 
+// The walk counts the nodes OpenVDB will allocate for every walked grid (the root aside).
+void expectNodeCounts(const openvdb::GridPtrVec& grids, const lg::VdbLayout& layout) {
+    size_t walked = 0;
+    for (const openvdb::GridBase::Ptr& grid : grids) {
+        const auto counted = layout.nodes.find(grid->getName());
+        if (counted == layout.nodes.end()) continue;  // b and the instance: not walked
+        ++walked;
+        assert_true(counted->second.leaves == grid->baseTree().leafCount() && counted->second.leaves > 0);
+        assert_true(counted->second.internal == grid->baseTree().nonLeafCount() - 1);
+    }
+    assert_int_equal(walked, 7);
+}
+
 void everyWrittenLayoutPasses(void**) {
     for (const uint32_t compression : kCompressions)
         for (const bool half : {false, true}) {
@@ -78,6 +91,7 @@ void everyWrittenLayoutPasses(void**) {
             // A second grid sharing the float grid's tree is written as an instance.
             openvdb::GridBase::Ptr instance = grids[0]->copyGrid();
             instance->setName("f_instance");
+            grids.reserve(grids.size() + 1);  // (GCC 12 misreads the growth of an initializer-list vector)
             grids.push_back(instance);
             const std::string path = tmpPath("c" + std::to_string(compression) + (half ? "_half" : ""));
             write(path, grids, compression);
@@ -86,6 +100,7 @@ void everyWrittenLayoutPasses(void**) {
                 for (const char* name : {"f", "d", "i", "l", "v", "w", "n"})
                     if (!layout.checked(name))
                         fail_msg("compression %u half %d: grid %s not checked", compression, int(half), name);
+                expectNodeCounts(grids, layout);
                 assert_false(layout.checked("b"));
                 assert_false(layout.checked("f_instance"));
             } catch (const lg::Error& e) {
