@@ -118,6 +118,38 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
     }
 }
 
+namespace {
+
+// Refuses grid `name` of `file` before its tree is read when it holds more nodes (counted by the
+// layout check) than a grid at its voxel size over the volume's bounds, with a margin for the
+// MSG's dilation, can: what reading allocates is then bounded by the scene, not by the file.
+void checkNodesWithinVolume(openvdb::io::File& file, const std::string& name, const VdbLayout& layout,
+                            const Volume& volume, const std::string& path) {
+    const openvdb::GridBase::ConstPtr meta = file.readGridMetadata(name);
+    const openvdb::math::Transform& xform = meta->transform();
+    if (!xform.isLinear() || !meta->hasUniformVoxels())
+        fail(Status::Format, "grid '" + name + "' in '" + path + "' does not have uniform voxels");
+    const openvdb::Vec3d lo = xform.worldToIndex(vdbBounds(volume.boundsMin()));
+    const openvdb::Vec3d hi = xform.worldToIndex(vdbBounds(volume.boundsMax()));
+    uint64_t leaves = 1, internal[2] = {1, 1};
+    for (int a = 0; a < 3; ++a) {
+        const double from = std::floor(std::min(lo[a], hi[a])) - 2, to = std::ceil(std::max(lo[a], hi[a])) + 2;
+        if (!(from > -1e9 && to < 1e9)) fail(Status::Format, "grid '" + name + "' in '" + path + "' has a degenerate transform");
+        const auto blocks = [&](double size) { return uint64_t(std::floor(to / size) - std::floor(from / size) + 1); };
+        leaves *= blocks(8);
+        internal[0] *= blocks(128);
+        internal[1] *= blocks(4096);
+    }
+    const VdbLayout::Nodes held = layout.nodes.at(name);
+    if (held.leaves > leaves || held.internal > internal[0] + internal[1])
+        fail(Status::Format, "grid '" + name + "' in '" + path + "' holds " + std::to_string(held.leaves) + " leaf and " +
+                                 std::to_string(held.internal) + " internal nodes, more than a grid of its voxels over the "
+                                 "volume's bounds can (" + std::to_string(leaves) + " and " +
+                                 std::to_string(internal[0] + internal[1]) + ")");
+}
+
+}  // namespace
+
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
     openvdb::GridBase::Ptr base, fluxBase;
@@ -129,10 +161,12 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
             fail(Status::NotFound, "'" + path + "' has no grid named 'ms': not a LightGraph multiple-scattering grid");
         if (!layout.checked(kGridName))
             fail(Status::Format, "grid 'ms' in '" + path + "' is not a vec3s grid LightGraph can check");
+        checkNodesWithinVolume(file, kGridName, layout, *scene->volume, path);
         base = file.readGrid(kGridName);
         if (file.hasGrid(kFluxGridName)) {
             if (!layout.checked(kFluxGridName))
                 fail(Status::Format, "grid 'ms_flux' in '" + path + "' is not a vec3s grid LightGraph can check");
+            checkNodesWithinVolume(file, kFluxGridName, layout, *scene->volume, path);
             fluxBase = file.readGrid(kFluxGridName);
         }
         file.close();

@@ -54,9 +54,9 @@ add_test(NAME test_image_files COMMAND test_image_files)
 set_tests_properties(test_image_files PROPERTIES LABELS "c" TIMEOUT 120
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};LIGHTGRAPH_IMAGE_PLUGIN=$<TARGET_FILE:lightgraph_oiio>")
 
-# Light-cache files rewritten with OpenVDB and read back (public API).
-add_executable(test_light_cache_file test_light_cache_file.cpp)
-target_link_libraries(test_light_cache_file PRIVATE lightgraph PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
-target_compile_options(test_light_cache_file PRIVATE ${LG_WARNINGS})
-add_test(NAME test_light_cache_file COMMAND test_light_cache_file)
-set_tests_properties(test_light_cache_file PROPERTIES LABELS "c" TIMEOUT 120 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
+# Light-cache and MSG files rewritten with OpenVDB and read back (public API).
+add_executable(test_grown_files test_grown_files.cpp)
+target_link_libraries(test_grown_files PRIVATE lightgraph PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
+target_compile_options(test_grown_files PRIVATE ${LG_WARNINGS})
+add_test(NAME test_grown_files COMMAND test_grown_files)
+set_tests_properties(test_grown_files PROPERTIES LABELS "c" TIMEOUT 120 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")

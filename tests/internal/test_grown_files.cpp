@@ -1,0 +1,110 @@
+// Files LightGraph wrote (light caches, an MSG) rewritten with OpenVDB with one voxel far outside
+// what they cover, then read back: the grid is refused, naming its nodes, before OpenVDB reads
+// its values (what a reader allocates is bounded by the scene, not by the file); the files as
+// written still read. Public API plus OpenVDB to rewrite the files.
+#include <openvdb/openvdb.h>
+
+extern "C" {
+#include "../c/test_util.h"
+}
+
+namespace {
+
+// `path` rewritten to `grown` with one more voxel, far away, in grid `name`.
+void growGrid(const std::string& path, const std::string& grown, const std::string& name) {
+    openvdb::io::File in(path);
+    in.open();
+    openvdb::GridPtrVecPtr grids = in.getGrids();
+    openvdb::MetaMap::Ptr meta = in.getMetadata();
+    in.close();
+    bool found = false;
+    for (const openvdb::GridBase::Ptr& grid : *grids) {
+        if (grid->getName() != name) continue;
+        found = true;
+        const openvdb::Index64 leaves = grid->baseTree().leafCount();
+        if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) f->tree().setValue(openvdb::Coord(9000, 0, 0), 1.0f);
+        if (auto v = openvdb::gridPtrCast<openvdb::Vec3SGrid>(grid))
+            v->tree().setValue(openvdb::Coord(9000, 0, 0), openvdb::Vec3s(1.0f));
+        assert_true(grid->baseTree().leafCount() == leaves + 1);
+    }
+    assert_true(found);
+    openvdb::io::File out(grown);
+    out.write(*grids, *meta);
+    out.close();
+}
+
+void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state) {
+    (void)state;
+    lg_context* ctx = nullptr;
+    lg_volume* cloud = nullptr;
+    lg_light* sun = nullptr;
+    lg_scene* scene = nullptr;
+    LG_CHECK(lg_context_create(&ctx));
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_int(p, "resolution", 32));
+    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, 0.2));
+    LG_CHECK(lg_light_create(ctx, "distant", p, &sun));
+    lg_params_destroy(p);
+    LG_CHECK(lg_scene_create(ctx, cloud, &sun, 1, nullptr, &scene));
+    const std::string path = std::string(test_tmp_dir()) + "/light_caches_written.vdb";
+    const std::string grown = std::string(test_tmp_dir()) + "/light_caches_grown.vdb";
+    LG_CHECK(lg_scene_write_light_caches(ctx, scene, nullptr, path.c_str()));
+    LG_CHECK(lg_scene_read_light_caches(ctx, scene, path.c_str()));
+
+    // The same file with one more voxel far outside the lattice: new leaf and internal nodes.
+    growGrid(path, grown, "light_cache_0");
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(ctx, scene, grown.c_str()), LG_ERROR_FORMAT, "more than a grid on its");
+    LG_EXPECT_ERROR(lg_scene_read_light_caches(ctx, scene, grown.c_str()), LG_ERROR_FORMAT, "light_cache_0");
+
+    // An MSG (with an anisotropic phase: its flux grid too) grown the same way.
+    lg_scene* forward = nullptr;
+    lg_graph* graph = nullptr;
+    lg_msg* msg = nullptr;
+    p = test_params();
+    LG_CHECK(lg_params_set_float(p, "anisotropy", 0.6));
+    LG_CHECK(lg_scene_create(ctx, cloud, &sun, 1, p, &forward));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "iterations", 2));
+    LG_CHECK(lg_graph_create(ctx, forward, p, &graph));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_int(p, "probes", 256));
+    LG_CHECK(lg_msg_bake(ctx, graph, nullptr, p, &msg));
+    lg_params_destroy(p);
+    const std::string written = std::string(test_tmp_dir()) + "/msg_written.vdb";
+    const std::string grownMsg = std::string(test_tmp_dir()) + "/msg_grown.vdb";
+    LG_CHECK(lg_msg_write(msg, written.c_str()));
+    lg_msg* back = nullptr;
+    LG_CHECK(lg_msg_read(ctx, forward, written.c_str(), &back));
+    lg_msg_release(back);
+    for (const char* name : {"ms", "ms_flux"}) {
+        growGrid(written, grownMsg, name);
+        back = nullptr;
+        LG_EXPECT_ERROR(lg_msg_read(ctx, forward, grownMsg.c_str(), &back), LG_ERROR_FORMAT, "over the volume's bounds");
+        LG_EXPECT_ERROR(lg_msg_read(ctx, forward, grownMsg.c_str(), &back), LG_ERROR_FORMAT,
+                        (std::string("grid '") + name + "'").c_str());
+        assert_null(back);
+    }
+
+    lg_msg_release(msg);
+    lg_graph_release(graph);
+    lg_scene_release(forward);
+    lg_scene_release(scene);
+    lg_light_release(sun);
+    lg_volume_release(cloud);
+    lg_context_release(ctx);
+}
+
+}  // namespace
+
+int main(void) {
+    openvdb::initialize();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(grids_larger_than_their_scene_are_refused_before_they_are_read),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
