@@ -131,21 +131,19 @@ void checkNodesWithinVolume(openvdb::io::File& file, const std::string& name, co
         fail(Status::Format, "grid '" + name + "' in '" + path + "' does not have uniform voxels");
     const openvdb::Vec3d lo = xform.worldToIndex(vdbBounds(volume.boundsMin()));
     const openvdb::Vec3d hi = xform.worldToIndex(vdbBounds(volume.boundsMax()));
-    uint64_t leaves = 1, internal[2] = {1, 1};
+    int64_t from[3], to[3];
     for (int a = 0; a < 3; ++a) {
-        const double from = std::floor(std::min(lo[a], hi[a])) - 2, to = std::ceil(std::max(lo[a], hi[a])) + 2;
-        if (!(from > -1e9 && to < 1e9)) fail(Status::Format, "grid '" + name + "' in '" + path + "' has a degenerate transform");
-        const auto blocks = [&](double size) { return uint64_t(std::floor(to / size) - std::floor(from / size) + 1); };
-        leaves *= blocks(8);
-        internal[0] *= blocks(128);
-        internal[1] *= blocks(4096);
+        const double f = std::floor(std::min(lo[a], hi[a])) - 2, t = std::ceil(std::max(lo[a], hi[a])) + 2;
+        if (!(f > -1e9 && t < 1e9)) fail(Status::Format, "grid '" + name + "' in '" + path + "' has a degenerate transform");
+        from[a] = int64_t(f);
+        to[a] = int64_t(t);
     }
-    const VdbLayout::Nodes held = layout.nodes.at(name);
-    if (held.leaves > leaves || held.internal > internal[0] + internal[1])
+    const VdbLayout::Nodes most = VdbLayout::covering(from, to), held = layout.nodes.at(name);
+    if (held.leaves > most.leaves || held.internal > most.internal)
         fail(Status::Format, "grid '" + name + "' in '" + path + "' holds " + std::to_string(held.leaves) + " leaf and " +
                                  std::to_string(held.internal) + " internal nodes, more than a grid of its voxels over the "
-                                 "volume's bounds can (" + std::to_string(leaves) + " and " +
-                                 std::to_string(internal[0] + internal[1]) + ")");
+                                 "volume's bounds can (" + std::to_string(most.leaves) + " and " +
+                                 std::to_string(most.internal) + ")");
 }
 
 }  // namespace

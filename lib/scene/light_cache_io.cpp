@@ -45,16 +45,10 @@ openvdb::CoordBBox nodeBox(const int dims[3]) {
     return openvdb::CoordBBox(openvdb::Coord(0, 0, 0), openvdb::Coord(dims[0] - 1, dims[1] - 1, dims[2] - 1));
 }
 
-// The most nodes a grid with values only on those nodes holds: the leaves and internal nodes
-// (of 128³ and 4096³ voxels) that the box from the origin touches.
+// The most nodes a grid with values only on the lattice's nodes holds.
 VdbLayout::Nodes nodesOnLattice(const int dims[3]) {
-    uint64_t leaves = 1, lower = 1, upper = 1;
-    for (int a = 0; a < 3; ++a) {
-        leaves *= uint64_t(dims[a] + 7) / 8;
-        lower *= uint64_t(dims[a] + 127) / 128;
-        upper *= uint64_t(dims[a] + 4095) / 4096;
-    }
-    return {leaves, lower + upper};
+    const int64_t lo[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
+    return VdbLayout::covering(lo, hi);
 }
 
 template <typename GridT, typename T>

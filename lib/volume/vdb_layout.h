@@ -26,6 +26,24 @@ struct VdbLayout {
         uint64_t leaves = 0, internal = 0;  // leaf nodes (8³); internal nodes (16³ and 32³)
     };
     std::map<std::string, Nodes> nodes;
+
+    // The most nodes a grid holds whose values lie in the index box [lo, hi] (inclusive): the
+    // leaves (8³) and internal nodes (128³, 4096³) the box touches.
+    static Nodes covering(const int64_t lo[3], const int64_t hi[3]) {
+        const auto blocks = [](int64_t from, int64_t to, int64_t size) {
+            const auto down = [size](int64_t v) { return v >= 0 ? v / size : -((-v + size - 1) / size); };
+            return uint64_t(down(to) - down(from) + 1);
+        };
+        Nodes most{1, 0};
+        uint64_t lower = 1, upper = 1;
+        for (int a = 0; a < 3; ++a) {
+            most.leaves *= blocks(lo[a], hi[a], 8);
+            lower *= blocks(lo[a], hi[a], 128);
+            upper *= blocks(lo[a], hi[a], 4096);
+        }
+        most.internal = lower + upper;
+        return most;
+    }
 };
 
 // Checks the file's header, descriptors and every grid's metadata, and walks the trees of the
