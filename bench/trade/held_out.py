@@ -14,7 +14,11 @@ bake says of itself (lg_msg_quality). Scenes:
             behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
             plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2)
 
-    .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...]
+    .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...] [--seeds N]
+
+With --seeds N each scene is baked and rendered with seeds 0..N-1 (from --first-seed) (graph and bake) and the row
+gives the means; "±MS err" is the seeds' standard deviation of the MS error. One seed of an
+anisotropic scene moves its MS error by up to ±0.06: compare builds over four seeds or more.
 """
 from __future__ import annotations
 
@@ -175,6 +179,8 @@ def main() -> None:
     parser.add_argument("--iterations", type=int, default=25)
     parser.add_argument("--samples", type=int, default=4)
     parser.add_argument("--set", nargs="*", default=[], help="graph/msg parameters name=value")
+    parser.add_argument("--seeds", type=int, default=1, help="average over seeds 0..N-1 (replaces any --set seed)")
+    parser.add_argument("--first-seed", type=int, default=0, help="with --seeds: start at this seed")
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
     args = parser.parse_args()
     ctx = lg.Context()
@@ -182,15 +188,23 @@ def main() -> None:
     all_cases = cases(args.scale)
     results = []
     print(f"{'scene':10s} {'set':8s} {'MS share':>8s} {'MS energy':>9s} {'MS err in':>9s} {'full err in':>11s} "
-          f"{'SS energy':>9s} {'est. err':>8s} {'graph x':>7s} {'graph+bake s':>12s} {'render s':>8s} {'probes s':>8s}")
+          f"{'SS energy':>9s} {'est. err':>8s} {'graph x':>7s} {'graph+bake s':>12s} {'render s':>8s} {'probes s':>8s}"
+          + (f" {'±MS err':>7s}" if args.seeds > 1 else ""))
     for name in args.scenes:
-        r = evaluate(ctx, all_cases[name], args.out / "cache", args.iterations, args.samples, settings)
-        results.append(r)
-        q = r["quality"]
+        runs = []
+        for seed in range(args.seeds):
+            seeded = {**settings, "seed": args.first_seed + seed} if args.seeds > 1 else settings
+            runs.append(evaluate(ctx, all_cases[name], args.out / "cache", args.iterations, args.samples, seeded))
+        results.extend(runs)
+        mean = lambda f: float(np.mean([f(r) for r in runs]))  # noqa: E731
+        r, q = runs[0], {k: mean(lambda r, k=k: r["quality"][k]) for k in ("estimated_error", "graph_ratio", "seconds")}
+        spread = float(np.std([r["ms_error_inside"] for r in runs]))
         print(f"{name:10s} {'held-out' if r['held_out'] else 'study':8s} {r['ms_fraction']:8.2f} "
-              f"{r['ms_energy_ratio']:9.3f} {r['ms_error_inside']:9.3f} {r['full_error_inside']:11.3f} "
-              f"{r['ss_energy_ratio']:9.3f} {q['estimated_error']:8.3f} {q['graph_ratio']:7.2f} "
-              f"{r['graph_seconds'] + r['bake_seconds']:12.2f} {r['render_seconds']:8.2f} {q['seconds']:8.2f}", flush=True)
+              f"{mean(lambda r: r['ms_energy_ratio']):9.3f} {mean(lambda r: r['ms_error_inside']):9.3f} "
+              f"{mean(lambda r: r['full_error_inside']):11.3f} {mean(lambda r: r['ss_energy_ratio']):9.3f} "
+              f"{q['estimated_error']:8.3f} {q['graph_ratio']:7.2f} "
+              f"{mean(lambda r: r['graph_seconds'] + r['bake_seconds']):12.2f} {mean(lambda r: r['render_seconds']):8.2f} "
+              f"{q['seconds']:8.2f}" + (f" {spread:7.3f}" if args.seeds > 1 else ""), flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "held_out.json").write_text(json.dumps({"settings": settings, "results": results}, indent=1))
 

@@ -53,9 +53,13 @@ double ProbeSet::msToSingle() const {
 namespace {
 
 constexpr uint64_t kProbeSalt = 0x70726f6265ULL;  // "probe"
-// Draws per probe before it is given up: an accepted position keeps the exact distribution
-// whatever the cap, which only bounds the cost where almost nothing is visible (opaque media).
+// Tries per probe (rays from outside, or uniform draws weighed by density) before it is given
+// up: an accepted position keeps the exact distribution whatever the cap, which only bounds the
+// cost where rays rarely collide (a thin medium, or a small one in a wide bounding sphere).
 constexpr int kPlacementAttempts = 256;
+// The lattice of the flights that place probes seen from outside, in density voxels: fine enough
+// that a collision's position follows the trilinear density within its step.
+constexpr double kPlacementStep = 0.5;
 // One shadow ray per light at each collision: a walk averages over many collisions already, so
 // a light's own sample count (set for the render's noise) would mostly multiply the cost.
 constexpr int kShadowRaysPerLight = 1;
@@ -67,45 +71,41 @@ float maxActiveValue(const openvdb::FloatGrid& grid) {
     return m;
 }
 
+// A sphere holding every active voxel of a grid, in world space: where rays from outside start.
+struct BoundingSphere {
+    Vec3 centre;
+    double radius = 0;
+    explicit BoundingSphere(const openvdb::FloatGrid& grid) {
+        const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+        if (box.empty()) return;
+        const openvdb::Vec3d lo = box.min().asVec3d() - 0.5, hi = box.max().asVec3d() + 0.5;
+        Vec3 corners[8];
+        for (int k = 0; k < 8; ++k) {
+            const openvdb::Vec3d w =
+                grid.indexToWorld(openvdb::Vec3d(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()));
+            corners[k] = {w.x(), w.y(), w.z()};
+            centre = centre + corners[k] * 0.125;
+        }
+        for (const Vec3& c : corners) radius = std::max(radius, length(c - centre));
+    }
+};
+
 // Probe positions and their walks through one scene's medium. One instance per thread.
 class ProbeTracer {
 public:
-    ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region, float densityMax)
-        : settings_(settings), region_(region), grid_(*scene.volume->grids().density), density_(grid_),
+    ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region,
+                const BoundingSphere& bounds, float densityMax)
+        : settings_(settings), region_(region), bounds_(bounds), grid_(*scene.volume->grids().density), density_(grid_),
           walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
           minExtinction_(std::min({extinction_.r, extinction_.g, extinction_.b})),
           densityMax_(walk_.medium()(densityMax)) {}
 
-    // A position drawn in proportion to the medium's density (rejection from uniform draws in
-    // the active voxels), kept with the transmittance towards a uniform direction when weighting
-    // by visibility; false when none was accepted within the attempts.
+    // A position drawn in proportion to the medium's density, or with visibility weighting to
+    // density times the mean transmittance to outside (how likely a camera anywhere sees the
+    // point); false when none was found within the attempts.
     bool drawPosition(RandomStream& rng, Vec3& out) {
         if (densityMax_ <= 0) return false;
-        for (int attempt = 0; attempt < kPlacementAttempts; ++attempt) {
-            const openvdb::Vec3d index = region_.draw(rng);
-            const float rho = walk_.medium()(density_.sample(index));
-            if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
-            if (settings_.visibleWeighting) {
-                // In proportion to density times the mean transmittance to outside: how likely
-                // a camera anywhere sees the point. Accepted when the transmittance towards a
-                // uniform direction exceeds a uniform threshold u, so the ray stops as soon as
-                // its depth shows that it cannot (no channel's e^{-σ depth} above u): most rays,
-                // from deep inside, stop within a few steps (on the demo cloud 98% of these tests
-                // fail, and they were most of the probes' time).
-                const Vec3 towards = uniformSphereDirection(rng);
-                const float u = rng.uniform();
-                double depth;
-                const double limit = minExtinction_ > 0 ? -std::log(double(u)) / minExtinction_ : kFarDistance;
-                if (!walk_.shadows().depthWithin(index, walk_.map().direction(towards), kFarDistance, limit, rng,
-                                                 depth) ||
-                    ShadowMarcher::transmittance({depth, 1}, extinction_).mean() <= u)
-                    continue;
-            }
-            const openvdb::Vec3d w = grid_.indexToWorld(index);
-            out = {w.x(), w.y(), w.z()};
-            return true;
-        }
-        return false;
+        return settings_.visibleWeighting && minExtinction_ > 0 ? drawSeen(rng, out) : drawInMass(rng, out);
     }
 
     Rgb directFluence(const Vec3& p, RandomStream& rng) { return walk_.directFluence(p, rng); }
@@ -122,8 +122,45 @@ public:
     }
 
 private:
+    // Rejection from uniform draws in the active voxels by density.
+    bool drawInMass(RandomStream& rng, Vec3& out) {
+        for (int attempt = 0; attempt < kPlacementAttempts; ++attempt) {
+            const openvdb::Vec3d index = region_.draw(rng);
+            const float rho = walk_.medium()(density_.sample(index));
+            if (!(rho > 0) || rng.uniform() * densityMax_ >= rho) continue;
+            const openvdb::Vec3d w = grid_.indexToWorld(index);
+            out = {w.x(), w.y(), w.z()};
+            return true;
+        }
+        return false;
+    }
+
+    // Density times the mean over directions ω and channels c of e^{-σ_c τ(x, ω)}, τ the density
+    // depth from x to outside along ω, is the density of first collisions of rays entering the
+    // medium along -ω from a uniform point of a disc across it (area times distance is volume),
+    // their flights drawn with extinction σ_c, c uniform, kept with probability min σ / σ_c.
+    // One such flight per position on average on dense media, against the ~50 marches and ~150
+    // draws that rejecting uniform positions by a transmittance test took on the demo cloud.
+    bool drawSeen(RandomStream& rng, Vec3& out) {
+        for (int attempt = 0; attempt < kPlacementAttempts; ++attempt) {
+            const Vec3 towards = uniformSphereDirection(rng);
+            const int c = std::min(int(rng.uniform() * 3), 2);
+            const float sigma = extinction_[c];
+            if (rng.uniform() * sigma >= minExtinction_) continue;
+            const Vec3 a = normalize(cross(std::abs(towards.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, towards));
+            const Vec3 b = cross(towards, a);
+            const double r = bounds_.radius * std::sqrt(double(rng.uniform())), phi = 2 * kPi * double(rng.uniform());
+            const Vec3 origin =
+                bounds_.centre + towards * (2 * bounds_.radius) + a * (r * std::cos(phi)) + b * (r * std::sin(phi));
+            const double target = -std::log(1.0 - double(rng.uniform())) / double(sigma);
+            if (walk_.flight(origin, -towards, target, kPlacementStep, rng, out)) return true;
+        }
+        return false;
+    }
+
     const CalibrationSettings& settings_;
     const ActiveRegion& region_;
+    const BoundingSphere& bounds_;
     const openvdb::FloatGrid& grid_;
     GridSampler density_;
     MediumWalk walk_;
@@ -312,6 +349,7 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     const int n = settings.probesFor(lights.shading.phase);
     if (region.empty() || n <= 0 || (lights.lights.empty() && !lights.emits())) return out;
     const float densityMax = maxActiveValue(density);
+    const BoundingSphere bounds(density);
     const size_t count = static_cast<size_t>(n);
     context.checkMemory(double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + 1),
                         "the bake's " + std::to_string(n) + " probes");
@@ -323,7 +361,7 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     Progress progress(context, "calibrate", uint64_t(n));
     context.run([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& range) {
-            ProbeTracer tracer(lights, settings, region, densityMax);
+            ProbeTracer tracer(lights, settings, region, bounds, densityMax);
             for (int p = range.begin(); p != range.end(); ++p) {
                 if (!progress.advance(1)) return;
                 RandomStream rng(hashKey(settings.seed, kProbeSalt, uint64_t(p)));

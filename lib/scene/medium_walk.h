@@ -138,6 +138,18 @@ public:
         return sum;
     }
 
+    // A free flight from p along unit `dir` in the shadow medium to density depth `target`, on a
+    // lattice of `step` density voxels: the collision point, or false when the ray leaves the
+    // medium first. p may lie outside it.
+    bool flight(const Vec3& p, const Vec3& dir, double target, double step, RandomStream& rng, Vec3& at) {
+        double t;
+        float rho;
+        if (!freeFlight(map_.position(p), map_.direction(dir), target, step * scene_.volume->voxelSize(), rng, t, rho))
+            return false;
+        at = p + dir * t;
+        return true;
+    }
+
 private:
     // The walk's next direction after arriving along `from`: light reaching the walk's last point
     // travels along −result into −from, with density p(from · result).
@@ -152,7 +164,7 @@ private:
     bool collide(const Vec3& p, const Vec3& dir, RandomStream& rng, Rgb& beta, Vec3& at, float& rho) {
         const double target = -std::log(1.0 - double(rng.uniform())) / sigmaMean_;  // density depth
         double t;
-        if (!freeFlight(map_.position(p), map_.direction(dir), target, rng, t, rho)) return false;
+        if (!freeFlight(map_.position(p), map_.direction(dir), target, step_, rng, t, rho)) return false;
         at = p + dir * t;
         if (!grey_)
             for (int c = 0; c < 3; ++c)
@@ -166,18 +178,18 @@ private:
     // offset + k·step stands for the cell [k·step, (k + 1)·step] it is jittered in (unbiased
     // depth), and the collision lies in that cell: a cell centred on the sample instead would
     // start behind the origin for the first sample and put collisions at the origin itself.
-    bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, RandomStream& rng,
-                    double& t, float& rho) {
-        if (!(sigmaMean_ > 0)) return false;
+    bool freeFlight(const openvdb::Vec3d& index, const openvdb::Vec3d& indexPerWorld, double target, double step,
+                    RandomStream& rng, double& t, float& rho) {
+        if (!std::isfinite(target)) return false;  // no extinction: nothing collides
         if (!spans_.start(index, indexPerWorld, map_.worldPerIndex, 0, kFarDistance)) return false;
-        const double offset = rng.uniform() * step_;
+        const double offset = rng.uniform() * step;
         double depth = 0, t0, t1;
         while (spans_.next(t0, t1)) {
-            const double k = std::ceil((t0 - offset) / step_);
-            for (double s = offset + std::max(k, 0.0) * step_; s <= t1; s += step_) {
+            const double k = std::ceil((t0 - offset) / step);
+            for (double s = offset + std::max(k, 0.0) * step; s <= t1; s += step) {
                 const float r = medium_(density_.sample(index + indexPerWorld * s));
                 if (r <= 0) continue;
-                const double segment = double(r) * step_;
+                const double segment = double(r) * step;
                 if (depth + segment >= target) {
                     t = (s - offset) + (target - depth) / double(r);
                     rho = r;

@@ -60,3 +60,16 @@ target_link_libraries(test_grown_files PRIVATE lightgraph PkgConfig::CMOCKA Open
 target_compile_options(test_grown_files PRIVATE ${LG_WARNINGS})
 add_test(NAME test_grown_files COMMAND test_grown_files)
 set_tests_properties(test_grown_files PROPERTIES LABELS "c" TIMEOUT 120 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
+
+# Where the bake's probes sit, against closed forms on a ball: the core's own objects, linked
+# in, since traceProbes is internal (the public API builds the scene). hidden.map keeps the
+# executable's copies of OpenVDB's inline functions out of its dynamic symbols: exported, they
+# interposed libopenvdb's own and openvdb::initialize() crashed.
+add_executable(test_probe_placement test_probe_placement.cpp $<TARGET_OBJECTS:lightgraph_objects>)
+target_include_directories(test_probe_placement PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_probe_placement PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR
+  PkgConfig::OCIO ${CMAKE_DL_LIBS})
+target_compile_options(test_probe_placement PRIVATE ${LG_WARNINGS})
+target_link_options(test_probe_placement PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
+add_test(NAME test_probe_placement COMMAND test_probe_placement)
+set_tests_properties(test_probe_placement PROPERTIES LABELS "c" TIMEOUT 120)
