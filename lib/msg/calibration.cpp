@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/params.h"
 #include "core/rng.h"
-#include "graph/point_grid.h"
+#include "msg/kernel_lattice.h"
 #include "msg/msg_grid.h"
 #include "scene/medium_walk.h"
 #include "volume/active_region.h"
@@ -169,40 +169,6 @@ private:
     float densityMax_;
 };
 
-// The Gaussian kernel the correction is smoothed with (weight 0.1 at its radius, as the MSG
-// kernel), over the probes' positions.
-class ProbeKernel {
-public:
-    ProbeKernel(const std::vector<Vec3>& positions, double radius)
-        : positions_(positions), radius_(radius), near_(bounds(positions, 0), bounds(positions, 1), radius) {
-        twoSigma2_ = -radius * radius / std::log(0.1);
-        for (size_t p = 0; p < positions.size(); ++p) near_.insert(positions[p], int32_t(p));
-    }
-
-    // f(q, w) for every probe q closer to x than the radius, w its kernel weight.
-    template <typename F>
-    void forEach(const Vec3& x, F&& f) const {
-        const double r2 = radius_ * radius_;
-        near_.near(x, radius_, [&](int32_t q) {
-            const Vec3 d = positions_[size_t(q)] - x;
-            const double d2 = dot(d, d);
-            if (d2 < r2) f(size_t(q), float(std::exp(-d2 / twoSigma2_)));
-        });
-    }
-
-private:
-    static Vec3 bounds(const std::vector<Vec3>& points, int which) {
-        Vec3 b = points.empty() ? Vec3() : points[0];
-        for (const Vec3& p : points)
-            for (int a = 0; a < 3; ++a) b[a] = which == 0 ? std::min(b[a], p[a]) : std::max(b[a], p[a]);
-        return b;
-    }
-
-    const std::vector<Vec3>& positions_;
-    double radius_, twoSigma2_ = 1;
-    PointGrid near_;
-};
-
 // The correction from kernel sums of the probes' fluence F and of the lookup G around a point:
 // their local ratio, shrunk towards the global one by `priorProbes` probes' worth of the mean
 // lookup where few probes are near.
@@ -333,6 +299,32 @@ void forEachProbe(const Context& context, size_t n, F&& f) {
 // docs/trade.md): the flux needs more smoothing than the fluence. A smaller one was worse.
 constexpr double kFluxKernelScale = 2.0;
 
+// The kernel's weight at its radius (as the MSG kernel's), and the nodes a calibration lattice
+// holds at most (8 MB per channel; a sparse volume in a wide box gets a coarser lattice).
+constexpr double kKernelTailWeight = 0.1;
+constexpr double kMaxLatticeNodes = 1 << 21;
+
+// Kernel sums of value(q) (an Rgb per probe q at `sources`, or at `at` when null) gathered at
+// every point of `at`, handed to store(i, sum). The lattice is cleared and reused.
+template <typename Value, typename Store>
+void gatherSums(const Context& context, KernelLattice& lattice, const std::vector<Vec3>& at, Value&& value,
+                Store&& store, const std::vector<Vec3>* sources = nullptr) {
+    const std::vector<Vec3>& from = sources ? *sources : at;
+    lattice.clear();
+    for (size_t q = 0; q < from.size(); ++q) {
+        const Rgb v = value(q);
+        if (v.isBlack()) continue;
+        const float f[3] = {v.r, v.g, v.b};
+        lattice.splat(from[q], f);
+    }
+    lattice.blur(context);
+    forEachProbe(context, at.size(), [&](size_t i) {
+        float f[3];
+        lattice.gather(at[i], f);
+        store(i, Rgb(f[0], f[1], f[2]));
+    });
+}
+
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
     if (n == 0 || !(sumReference > 0)) return 0;
@@ -438,29 +430,49 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     // other leaves of the ratio between the probes and the lookup. The kernel sums at the probes
     // are taken once, split by the response's knots; each round then costs O(probes x knots).
     const KnotWeights hats(response, rho);
-    context.checkMemory(double(n) * double(hats.count + 6) * sizeof(Rgb),
-                        "the calibration's kernel sums at " + std::to_string(n) + " probes");
     std::vector<float> noiseLuminance(n);
     for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
-    const ProbeKernel kernelOfProbes(probes.positions, radius);
+    // The voxels the correction is applied at, and a box holding them and the probes.
+    std::vector<Vec3> centres;
+    const double h = grid.grid->voxelSize().x();
+    for (auto v = grid.grid->cbeginValueOn(); v; ++v)
+        if (v.isVoxelValue()) centres.push_back(Vec3(v.getCoord().x(), v.getCoord().y(), v.getCoord().z()) * h);
+    Vec3 lo = probes.positions[0], hi = lo;
+    for (const std::vector<Vec3>* points : {&probes.positions, const_cast<const std::vector<Vec3>*>(&centres)})
+        for (const Vec3& x : *points)
+            for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], x[a]), hi[a] = std::max(hi[a], x[a]);
+    context.checkMemory(double(n) * double(hats.count + 7) * sizeof(Rgb) + double(centres.size()) * sizeof(Vec3) +
+                            KernelLattice::bytes(lo, hi, radius, 4, kMaxLatticeNodes),
+                        "the calibration's kernel sums at " + std::to_string(n) + " probes");
+
+    // Kernel sums at the probes that the fit's rounds share, so that refitting the density
+    // response costs no further pass over the probes: the fluence, the lookup split by knot
+    // (what each knot's factor multiplies), and Σ w² × the probes' noise (luminance).
+    const double twoSigma2 = -radius * radius / std::log(kKernelTailWeight);
     ProbeSums sums;
     sums.knots = hats.count;
     sums.fluence.resize(n);
     sums.byKnot.resize(n * hats.count);
     sums.noise.resize(n);
-    forEachProbe(context, n, [&](size_t p) {
-        Rgb* byKnot = &sums.byKnot[p * hats.count];
-        double noiseSum = 0;
-        kernelOfProbes.forEach(probes.positions[p], [&](size_t q, float w) {
-            sums.fluence[p] += fluence[q] * w;
-            const size_t k = hats.k[q];
-            const float t = hats.t[q];
-            byKnot[k] += base[q] * (w * (1 - t));
-            if (t > 0) byKnot[k + 1] += base[q] * (w * t);
-            noiseSum += double(w) * double(w) * double(noiseLuminance[q]);
-        });
-        sums.noise[p] = noiseSum;
-    });
+    std::vector<double> selfWeight(n);
+    {
+        KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
+        for (size_t p = 0; p < n; ++p) selfWeight[p] = lattice.selfWeight(probes.positions[p]);
+        gatherSums(context, lattice, probes.positions, [&](size_t q) { return fluence[q]; },
+                   [&](size_t p, const Rgb& sum) { sums.fluence[p] = sum; });
+        for (size_t k = 0; k < hats.count; ++k)
+            gatherSums(context, lattice, probes.positions,
+                       [&](size_t q) {
+                           const float t = hats.t[q];
+                           return hats.k[q] == k ? base[q] * (1 - t) : hats.k[q] + 1 == k ? base[q] * t : Rgb();
+                       },
+                       [&](size_t p, const Rgb& sum) { sums.byKnot[p * hats.count + k] = sum; });
+    }
+    {
+        KernelLattice squared(lo, hi, radius, twoSigma2 / 2, 3, kMaxLatticeNodes);  // w²
+        gatherSums(context, squared, probes.positions, [&](size_t q) { return Rgb(noiseLuminance[q], 0, 0); },
+                   [&](size_t p, const Rgb& sum) { sums.noise[p] = double(sum.r); });
+    }
     const int rounds = response.empty() ? 0 : 3;
     std::vector<float> predicted(n);
     for (int round = 0; round < rounds; ++round) {
@@ -484,11 +496,12 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     Rgb global(1.0f);
     for (int c = 0; c < 3; ++c)
         if (sumBase[c] > 0) global[c] = sumRawFluence[c] / sumBase[c];
-    // Leave-one-out: the probe's own weight (1) out of its sums. The correction's noise there:
+    // Leave-one-out: the probe's own weight (about 1) out of its sums. The correction's noise there:
     // the relative standard error of the sum of fluence under the kernel.
     std::vector<double> fitted(n), correctionNoise(n);
     for (size_t p = 0; p < n; ++p) {
-        const Rgb own = shrink(sums.fluence[p] - fluence[p], sums.graph(p, response) - graph[p]);
+        const float self = float(selfWeight[p]);
+        const Rgb own = shrink(sums.fluence[p] - fluence[p] * self, sums.graph(p, response) - graph[p] * self);
         fitted[p] = (own * graph[p]).luminance();
         const double under = sums.fluence[p].luminance();
         correctionNoise[p] = under > 0 ? std::sqrt(sums.noise[p]) / under : 0.0;
@@ -514,54 +527,65 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     report.energyError = sumFluence > 0 ? std::sqrt(sumNoise) / sumFluence : 0;
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 
-    // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
-    // the same pass fills the directional term's grid on the same voxels: the net flux over the
-    // fluence, shrunk towards no direction by priorProbes probes' worth of the mean fluence
-    // where few probes are near.
+    // The correction's and the directional term's kernel sums at the voxels' centres.
     const bool directional = probes.flux.size() == n;
+    const double priorFluence = settings.priorProbes * sumFluence / double(n);
+    // The flux is smoothed over kFluxKernelScale times the correction's radius (its probes' flux
+    // estimates are noisier than their fluence), with the prior scaled to the larger kernel.
+    const double priorFlux = priorFluence * kFluxKernelScale * kFluxKernelScale * kFluxKernelScale;
+    std::vector<Rgb> underFluence(centres.size()), underGraph(centres.size());
+    std::vector<float> underLuminance(centres.size());
+    std::vector<Vec3> underFlux(centres.size());
+    {  // the lattice of the probes' sums again, cleared
+        KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
+        gatherSums(context, lattice, centres, [&](size_t q) { return fluence[q]; },
+                   [&](size_t v, const Rgb& sum) { underFluence[v] = sum; }, &probes.positions);
+        gatherSums(context, lattice, centres, [&](size_t q) { return graph[q]; },
+                   [&](size_t v, const Rgb& sum) { underGraph[v] = sum; }, &probes.positions);
+    }
+    if (directional) {
+        const double fluxRadius = radius * kFluxKernelScale;
+        KernelLattice lattice(lo, hi, fluxRadius, twoSigma2 * kFluxKernelScale * kFluxKernelScale, 4,
+                              kMaxLatticeNodes);
+        for (size_t q = 0; q < n; ++q) {
+            const Vec3& f = probes.flux[q];
+            const float v[4] = {fluence[q].luminance(), float(f.x), float(f.y), float(f.z)};
+            lattice.splat(probes.positions[q], v);
+        }
+        lattice.blur(context);
+        forEachProbe(context, centres.size(), [&](size_t v) {
+            float sum[4];
+            lattice.gather(centres[v], sum);
+            underLuminance[v] = sum[0];
+            underFlux[v] = Vec3(sum[1], sum[2], sum[3]);
+        });
+    }
+
+    // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
+    // the directional term's grid on the same voxels: the net flux over the fluence, shrunk
+    // towards no direction by priorProbes probes' worth of the mean fluence where few probes are near.
     if (directional) {
         grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
         grid.flux->setTransform(grid.grid->transform().copy());
         grid.flux->tree().topologyUnion(grid.grid->tree());
     }
-    const double priorFluence = settings.priorProbes * sumFluence / double(n);
-    // The flux is smoothed over kFluxKernelScale times the correction's radius (its probes' flux
-    // estimates are noisier than their fluence), with the prior scaled to the larger kernel.
-    std::unique_ptr<ProbeKernel> fluxKernel;
-    if (directional) fluxKernel = std::make_unique<ProbeKernel>(probes.positions, radius * kFluxKernelScale);
-    const double priorFlux = priorFluence * kFluxKernelScale * kFluxKernelScale * kFluxKernelScale;
-    openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid.grid->tree());
-    const double h = grid.grid->voxelSize().x();
-    context.run([&] {
-        leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, size_t) {
-            // The same topology: each task writes its own leaf of both grids.
-            auto* fluxLeaf = directional ? grid.flux->tree().probeLeaf(leaf.origin()) : nullptr;
-            for (auto v = leaf.beginValueOn(); v; ++v) {
-                const openvdb::Coord c = v.getCoord();
-                const Vec3 centre(c.x() * h, c.y() * h, c.z() * h);
-                Rgb underFluence, underGraph;
-                kernelOfProbes.forEach(centre, [&](size_t q, float w) {
-                    underFluence += fluence[q] * w;
-                    underGraph += graph[q] * w;
-                });
-                const Rgb k = shrink(underFluence, underGraph);
-                const openvdb::Vec3s m = *v;
-                v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
-                if (fluxLeaf) {
-                    double underLuminance = priorFlux;
-                    Vec3 underFlux;
-                    fluxKernel->forEach(centre, [&](size_t q, float w) {
-                        underLuminance += double(w) * fluence[q].luminance();
-                        underFlux = underFlux + probes.flux[q] * double(w);
-                    });
-                    Vec3 r = underLuminance > 0 ? underFlux / underLuminance : Vec3();
-                    const double magnitude = length(r);
-                    if (magnitude > 1) r = r / magnitude;  // |F| <= φ
-                    fluxLeaf->setValueOnly(v.pos(), openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
-                }
-            }
-        });
-    });
+    {
+        auto fluxValues = directional ? std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.flux->getAccessor()) : nullptr;
+        size_t index = 0;  // the voxels in the order `centres` holds them
+        for (auto v = grid.grid->beginValueOn(); v; ++v) {
+            if (!v.isVoxelValue()) continue;
+            const size_t i = index++;
+            const Rgb k = shrink(underFluence[i], underGraph[i]);
+            const openvdb::Vec3s m = *v;
+            v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
+            if (!fluxValues) continue;
+            const double luminance = priorFlux + double(underLuminance[i]);
+            Vec3 r = luminance > 0 ? underFlux[i] / luminance : Vec3();
+            const double magnitude = length(r);
+            if (magnitude > 1) r = r / magnitude;  // |F| <= φ
+            fluxValues->setValueOnly(v.getCoord(), openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
+        }
+    }
     report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
 }

@@ -27,6 +27,14 @@ endfunction()
 lg_header_test(test_density_response)  # the calibration's density response
 lg_header_test(test_phase)  # the phase function: normalisation, mean cosine, sampling against evaluation
 
+# The calibration's kernel sums on a lattice against direct sums (links TBB for the blur).
+add_executable(test_kernel_lattice test_kernel_lattice.cpp ${PROJECT_SOURCE_DIR}/lib/core/context.cpp)
+target_include_directories(test_kernel_lattice PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_kernel_lattice PRIVATE PkgConfig::CMOCKA TBB::tbb)
+target_compile_options(test_kernel_lattice PRIVATE ${LG_WARNINGS})
+add_test(NAME test_kernel_lattice COMMAND test_kernel_lattice)
+set_tests_properties(test_kernel_lattice PROPERTIES LABELS "c" TIMEOUT 60)
+
 # The dense density of hosts' MSG lookups against the tree sampler (links OpenVDB).
 add_executable(test_dense_density test_dense_density.cpp ${PROJECT_SOURCE_DIR}/lib/volume/dense_grid.cpp)
 target_include_directories(test_dense_density PRIVATE ${PROJECT_SOURCE_DIR}/lib)
