@@ -68,11 +68,11 @@ def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name)
     """The study's cloud at anisotropy 0.85, lit from the camera's side and from behind: the MSG's
     directional term (MsgGrid::flux) must keep the MS energy within 0.75-1.15 either way (an
     isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90, bench/trade/held_out.py).
-    Measured over graph and bake seeds 0-3 (bench/trade/anisotropic_seeds.py; 2026-12-18,
-    directional_probes 4, the flux smoothed over twice the correction's radius): energy 0.77-0.84 on cloud_g85 (its known shortfall:
-    seen from the sun's side the lobe returns too little light) and 0.94-1.01 on
-    cloud_back_g85; MS error 0.24-0.29 and 0.21-0.24, full 0.21-0.26 and 0.18-0.21. Bounded at
-    0.36 MS and 0.32 full, which the bake with a quarter of the probes and the flux on the
+    Measured over graph and bake seeds 0-3 (bench/trade/anisotropic_seeds.py; 2026-12-18, evening,
+    directional_probes 8, the flux smoothed over twice the correction's radius): energy 0.78-0.82 on
+    cloud_g85 (its known shortfall: seen from the sun's side the lobe returns too little light) and
+    0.97-1.02 on cloud_back_g85; MS error 0.23-0.29 and 0.21-0.24, full 0.21-0.25 and 0.18-0.21. Bounded at
+    0.36 MS and 0.32 full, which the bake with directional_probes 1 and the flux on the
     correction's kernel (0.30-0.51 MS, energies 0.81-1.01) did not always meet (docs/trade.md)."""
     ref = reference(name)
     ms, beauty, mask, msg = render(name, ref)
