@@ -172,12 +172,12 @@ std::vector<ParamSpec> buildRegistry() {
                     "Path-traced probes that measure the multiple scattering the grid should hold and "
                     "correct it in space: 'probes', 'off', or 'auto' (probes with energy_model escape, "
                     "off with conserve)."),
-        intParam("msg", "probes", 16384, 16, 1000000,
+        intParam("msg", "probes", 32768, 16, 1000000,
                  "Probe positions (drawn in proportion to density), each estimated by two random walks."),
-        intParam("msg", "probe_kernel", 192, 2, 1000000,
+        intParam("msg", "probe_kernel", 384, 2, 1000000,
                  "Probes under the correction's Gaussian kernel, on average: larger is smoother and "
                  "less noisy, smaller follows the probes more closely."),
-        intParam("msg", "directional_probes", 8, 1, 64,
+        intParam("msg", "directional_probes", 4, 1, 64,
                  "With an anisotropic phase, the bake traces this many times 'probes' and holds as many "
                  "times 'probe_kernel' under its kernel (the same radius, less noise): the directional "
                  "term is fitted to the probes' flux, noisier than their fluence (docs/trade.md)."),

@@ -72,11 +72,11 @@ inline float densityMask(float rho, float power, float floor, float saturation) 
 
 struct CalibrationSettings {
     bool enabled = true;
-    int probes = 16384;        // probe positions; each is estimated by two independent walks
-    int kernelProbes = 192;    // probes under the correction kernel, on average
+    int probes = 32768;        // probe positions; each is estimated by two independent walks
+    int kernelProbes = 384;    // probes under the correction kernel, on average
     // With an anisotropic phase, probes and kernelProbes times this (the same kernel radius): the
     // directional term is fitted to the probes' flux estimates, noisier than their fluence.
-    int directionalProbes = 8;
+    int directionalProbes = 4;
     double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
     double step = 2;           // free-flight and shadow-ray step, in density voxels
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)

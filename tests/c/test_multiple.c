@@ -596,7 +596,7 @@ static void probes_report_the_bake_quality(void** state) {
         LG_CHECK(lg_msg_quality(msg, figures[i], &value[i]));
         assert_true(isfinite(value[i]) && value[i] >= 0);
     }
-    assert_true(value[0] == 16384);               /* the default probe count: all placed */
+    assert_true(value[0] == 32768);               /* the default probe count: all placed */
     assert_true(value[1] > 0 && value[1] < 1);   /* estimated_error */
     assert_true(value[2] > 0 && value[2] < 0.2); /* energy_error */
     assert_true(value[3] > 0);                   /* graph_ratio */
@@ -638,7 +638,7 @@ static double mean_multiple(const lg_scene* s, const lg_msg* m, const double fro
 /* With a forward-scattering phase the bake records the light's angular moments: seen looking
  * into the light (the camera downstream of the sun) the cloud's multiple scattering gains on
  * the view from the sun's side by far more than with the isotropic phase; the moments survive
- * the MSG cache bit for bit. Such a bake traces directional_probes (8) times the probes. */
+ * the MSG cache bit for bit. Such a bake traces directional_probes (4) times the probes. */
 static void anisotropic_multiple_scattering_follows_the_view(void** state) {
     const double n = sqrt(0.25 + 1 + 0.09);
     const double downstream[3] = {0.5 / n, -1 / n, -0.3 / n}, upstream[3] = {-0.5 / n, 1 / n, 0.3 / n};
@@ -653,7 +653,7 @@ static void anisotropic_multiple_scattering_follows_the_view(void** state) {
     (void)state;
     LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
     LG_CHECK(lg_msg_quality(m, "probes", &probes));
-    assert_true(probes == 8 * 16384);
+    assert_true(probes == 4 * 32768);
     LG_CHECK(lg_params_set_int(p, "directional_probes", 1));
     LG_CHECK(lg_params_set_int(p, "probes", 1000));
     LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &back));
