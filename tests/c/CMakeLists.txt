@@ -25,7 +25,9 @@ add_test(NAME test_image_io COMMAND test_image_io)
 set_tests_properties(test_image_io PROPERTIES LABELS "c" TIMEOUT 120
   ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP};OCIO=")
 lg_c_test(test_multiple)
-set_tests_properties(test_multiple PROPERTIES FIXTURES_SETUP cloud_graph)
+# Its default bakes trace 32768 probes each: under TSan beside test_physics (make test-tsan, -j2)
+# that took over 600 s (362 s alone).
+set_tests_properties(test_multiple PROPERTIES FIXTURES_SETUP cloud_graph TIMEOUT 1200)
 lg_c_test(test_extremes)
 lg_c_test(test_concurrency)
 lg_c_test(test_color)

@@ -651,9 +651,12 @@ static void anisotropic_multiple_scattering_follows_the_view(void** state) {
     double isotropic_gain, forward_gain, probes = 0;
     lg_params* p = test_params();
     (void)state;
-    LG_CHECK(lg_msg_bake(ctx, g, NULL, NULL, &m));
+    /* A quarter of the default probes (the bake traces directional_probes times them): enough
+     * for the view's gain, and the sanitizer builds' time stays bounded. */
+    LG_CHECK(lg_params_set_int(p, "probes", 8192));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &m));
     LG_CHECK(lg_msg_quality(m, "probes", &probes));
-    assert_true(probes == 4 * 32768);
+    assert_true(probes == 4 * 8192);
     LG_CHECK(lg_params_set_int(p, "directional_probes", 1));
     LG_CHECK(lg_params_set_int(p, "probes", 1000));
     LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &back));
