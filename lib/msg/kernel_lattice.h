@@ -37,7 +37,7 @@ public:
         : channels_(channels), lo_(lo) {
         h_ = radius / kCellsPerRadius;
         const auto fit = [&] {
-            for (int a = 0; a < 3; ++a) dims_[a] = int(std::floor(std::max(hi[a] - lo[a], 0.0) / h_)) + 2;
+            for (int a = 0; a < 3; ++a) dims_[a] = int(nodesAlong(lo, hi, a, h_));
             return double(nodes()) <= maxNodes;
         };
         maxNodes = std::max(maxNodes, 8.0);  // two nodes per axis at least
@@ -53,7 +53,7 @@ public:
     static double bytes(Vec3 lo, Vec3 hi, double radius, int channels, double maxNodes) {
         double n = 1;
         const double h = radius / kCellsPerRadius;
-        for (int a = 0; a < 3; ++a) n *= std::floor(std::max(hi[a] - lo[a], 0.0) / h) + 2;
+        for (int a = 0; a < 3; ++a) n *= nodesAlong(lo, hi, a, h);
         return std::min(n, maxNodes) * channels * sizeof(float);
     }
 
@@ -106,6 +106,11 @@ public:
     }
 
 private:
+    // Nodes along axis a at spacing h covering [lo, hi]: the last one at or beyond hi.
+    static double nodesAlong(const Vec3& lo, const Vec3& hi, int a, double h) {
+        return std::floor(std::max(hi[a] - lo[a], 0.0) / h) + 2;
+    }
+
     struct Corners {
         int i[3];
         float w[3][2];
