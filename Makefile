@@ -47,9 +47,16 @@ bench-trade: deps build
 # The C test suite under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer on).
 # -FA python_binding: the CLI tests use the venv's binding as built by `make test`; an
 # instrumented library cannot be loaded into an uninstrumented Python.
+# intercept_tls_get_addr=0: GCC 12's (and LLVM <= 16's) __tls_get_addr interceptor takes a dynamic
+# TLS block that happens to start 16 bytes into a page for a pre-2.25 glibc header and reads a
+# bogus range from before it, which LeakSanitizer's tracer then scans and dies on ("Tracer caught
+# signal 11", no leak check run) - a crash that depends on where malloc put the block, so it looks
+# like a flake. Static TLS and the blocks' heap allocations are still scanned.
+ASAN_RUN_OPTIONS := detect_leaks=1:fast_unwind_on_malloc=0:intercept_tls_get_addr=0
+export ASAN_RUN_OPTIONS
 test-asan: deps
 	$(MAKE) BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DLG_SANITIZE=address build
-	ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j$(CTEST_JOBS) -L '^(c|cli)$$' -FA python_binding
+	ASAN_OPTIONS=$(ASAN_RUN_OPTIONS) LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j$(CTEST_JOBS) -L '^(c|cli)$$' -FA python_binding
 
 # The C test suite under ThreadSanitizer, against a oneTBB built with TSan (scripts/build-tsan-tbb.sh):
 # TSan sees no synchronisation inside an uninstrumented TBB.

@@ -25,7 +25,7 @@ for name in $targets; do
   echo "== $name for ${seconds}s"
   dict=()
   [ -f "tests/fuzz/$name.dict" ] && dict=(-dict="tests/fuzz/$name.dict")
-  ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+  ASAN_OPTIONS=${ASAN_RUN_OPTIONS:-detect_leaks=1:fast_unwind_on_malloc=0:intercept_tls_get_addr=0} LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
     UBSAN_OPTIONS=suppressions=$PWD/tests/ubsan.supp \
     "build-fuzz/tests/fuzz/$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 "${dict[@]}" \
     -artifact_prefix=build-fuzz/artifacts/"$name"- "build-fuzz/corpus/$name" "tests/fuzz/corpus/$name" || status=1

@@ -22,20 +22,9 @@ SMALL_CLOUD = {
 }
 
 
-# Under AddressSanitizer, LeakSanitizer's own tracer now and then crashes as a process exits
-# ("Tracer caught signal 11", google/sanitizers#1353; twice in CLI renders of this suite in
-# 2026-12, never in 12 reruns of the same render): no leak check ran, so that run says nothing
-# either way and is repeated once. A leak report ("detected memory leaks") still fails.
-LSAN_TRACER_CRASH = "LeakSanitizer has encountered a fatal error"
-
-
 def run(*args, cwd=None, env=None):
-    for _ in range(2):
-        result = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300,
-                                env=None if env is None else {**os.environ, **env})
-        if LSAN_TRACER_CRASH not in result.stderr:
-            break
-    return result
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300,
+                          env=None if env is None else {**os.environ, **env})
 
 
 def write_scene(tmp_path, scene, name="scene.json"):
