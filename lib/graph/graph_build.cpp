@@ -115,7 +115,7 @@ struct IterationBuilder {
     const GraphSettings& settings;
     const ActiveRegion& region;
     const openvdb::FloatGrid& densityGrid;
-    GridSampler density;
+    DensitySampler density;
     SpanWalker spans;
     IndexMap map;
     AllPairsScratch paths;
@@ -123,7 +123,7 @@ struct IterationBuilder {
 
     IterationBuilder(const Volume& v, const Shading& s, const GraphSettings& g, const ActiveRegion& r,
                      const BoxDarts* box)
-        : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(densityGrid),
+        : volume(v), shading(s), settings(g), region(r), densityGrid(*v.grids().density), density(v.grids()),
           spans(v.grids().densitySpans.get()), map(densityGrid), boxDarts(box) {}
 
     // SPEC §3.3 with candidates inside active voxels: the minimum spacing adapts so that about

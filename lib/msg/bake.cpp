@@ -72,7 +72,7 @@ public:
           map_(*lights.volume->grids().density),
           shadows_(*lights.volume, shadowMedium(), graph.step * lights.volume->voxelSize(),
                    minPositiveComponent(shading_.extinction), bake.cutoff),
-          density_(*lights.volume->grids().density) {
+          density_(lights.volume->grids()) {
         if (lights.emits()) emission_ = std::make_unique<GridSampler>(*lights.volume->grids().emission);
         if (bake.legacyQuadrature)
             legacyShadows_ = std::make_unique<LegacyShadowMarcher>(*lights.volume, shadowMedium(),
@@ -160,7 +160,7 @@ private:
     IndexMap map_;
     ShadowMarcher shadows_;
     std::unique_ptr<LegacyShadowMarcher> legacyShadows_;  // null: unbiased marching
-    GridSampler density_;
+    DensitySampler density_;
     std::unique_ptr<GridSampler> emission_;
 };
 

@@ -95,7 +95,7 @@ class ProbeTracer {
 public:
     ProbeTracer(const Scene& scene, const CalibrationSettings& settings, const ActiveRegion& region,
                 const BoundingSphere& bounds, float densityMax)
-        : settings_(settings), region_(region), bounds_(bounds), grid_(*scene.volume->grids().density), density_(grid_),
+        : settings_(settings), region_(region), bounds_(bounds), grid_(*scene.volume->grids().density), density_(scene.volume->grids()),
           walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
           minExtinction_(std::min({extinction_.r, extinction_.g, extinction_.b})),
           densityMax_(walk_.medium()(densityMax)) {}
@@ -162,7 +162,7 @@ private:
     const ActiveRegion& region_;
     const BoundingSphere& bounds_;
     const openvdb::FloatGrid& grid_;
-    GridSampler density_;
+    DensitySampler density_;
     MediumWalk walk_;
     Rgb extinction_;
     double minExtinction_;
@@ -393,7 +393,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const auto& densityGrid = *lights.volume->grids().density;
     std::vector<Rgb> fluence(n), base(n), graph(n), noise(n);
     std::vector<float> rho(n);
-    GridSampler density(densityGrid);
+    DensitySampler density(lights.volume->grids());
     for (size_t p = 0; p < n; ++p) {
         rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(toVdb(probes.positions[p]))));
         fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;

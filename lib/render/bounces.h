@@ -39,7 +39,7 @@ public:
     TracedBounces(const Scene& scene, const RenderSettings& settings, const MsgSampler& msg, const LightCaches* caches)
         : scene_(scene), msg_(msg), bounces_(settings.msBounces),
           walk_(scene, settings.primaryStep, settings.cutoff, caches),
-          density_(*scene.volume->grids().density) {}
+          density_(scene.volume->grids()) {}
 
     // φ_ms at x as the camera ray of direction `view` sees it (the phase weighs the walk's first
     // direction): b traced collisions, then the MSG; times the shading's artistic MS multipliers.
@@ -57,7 +57,7 @@ private:
     const MsgSampler& msg_;
     int bounces_;
     MediumWalk walk_;
-    GridSampler density_;
+    DensitySampler density_;
 };
 
 }  // namespace lg

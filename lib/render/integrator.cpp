@@ -32,7 +32,7 @@ struct Integrator::State {
     IntegratorNeeds needs;
     IndexMap map;
     SpanWalker primarySpans;
-    GridSampler density;
+    DensitySampler density;
     ShadowMarcher shadows;
     std::unique_ptr<GridSampler> emission;
     const openvdb::math::Transform* emissionTransform = nullptr;  // when not sharing index space
@@ -52,7 +52,7 @@ struct Integrator::State {
           primarySpans(s.emits() && n.emission && s.volume->grids().renderSpans
                            ? s.volume->grids().renderSpans.get()
                            : s.volume->grids().densitySpans.get()),
-          density(*s.volume->grids().density),
+          density(s.volume->grids()),
           shadows(*s.volume, {s.shading.densityScale * s.shading.shadowDensityScale, s.shading.densityMax},
                   rs.shadowStep * s.volume->voxelSize(), minPositiveComponent(s.shading.extinction), rs.cutoff) {
         const VolumeGrids& grids = s.volume->grids();

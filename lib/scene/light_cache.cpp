@@ -125,7 +125,7 @@ double exitDistance(const double p[3], const openvdb::Vec3d& d, const double lo[
 // World length x shadow density along p + d t (index space, t in index units) for t in
 // [0, length], by the midpoint rule; `worldPerIndex` converts lengths. Stops early (returning
 // what it has) once the depth passes `stopDepth`.
-double marchDepth(GridSampler& density, const DensityMapping& mapping, const double p[3], const openvdb::Vec3d& d,
+double marchDepth(DensitySampler& density, const DensityMapping& mapping, const double p[3], const openvdb::Vec3d& d,
                   double length, double step, double worldPerIndex, double stopDepth = kFarDistance) {
     if (!(length > 0)) return 0;
     const int n = std::max(1, int(std::ceil(length / step)));
@@ -170,7 +170,7 @@ public:
             const int target = slab + upstream * k;
             context_.run([&] {
                 tbb::parallel_for(tbb::blocked_range<int>(0, depth.dim(c)), [&](const tbb::blocked_range<int>& rows) {
-                    GridSampler density(*grids_.density);
+                    DensitySampler density(grids_);
                     for (int jc = rows.begin(); jc != rows.end(); ++jc) {
                         for (int jb = 0; jb < depth.dim(b); ++jb) {
                             int node[3];
@@ -203,7 +203,7 @@ public:
             lo[a] = depth.lo(a);
             hi[a] = depth.lo(a) + depth.spacing() * (depth.dim(a) - 1);
         }
-        forEachNode(depth.dim(0), depth.dim(1), depth.dim(2), [&](GridSampler& density, int i, int j, int k) {
+        forEachNode(depth.dim(0), depth.dim(1), depth.dim(2), [&](DensitySampler& density, int i, int j, int k) {
             if (!near[depth.offset(i, j, k)]) return;
             double p[3];
             depth.node(i, j, k, p);
@@ -233,7 +233,7 @@ public:
         }
         const int count = settings_.environmentSamples;
         const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
-        forEachNode(incident.dim(0), incident.dim(1), incident.dim(2), [&](GridSampler& density, int i, int j, int k) {
+        forEachNode(incident.dim(0), incident.dim(1), incident.dim(2), [&](DensitySampler& density, int i, int j, int k) {
             if (!near[incident.offset(i, j, k)]) return;
             double p[3];
             incident.node(i, j, k, p);
@@ -296,7 +296,7 @@ private:
     void forEachNode(int nx, int ny, int nz, F&& f) {
         context_.run([&] {
             tbb::parallel_for(tbb::blocked_range<int>(0, ny * nz), [&](const tbb::blocked_range<int>& rows) {
-                GridSampler density(*grids_.density);
+                DensitySampler density(grids_);
                 for (int row = rows.begin(); row != rows.end(); ++row) {
                     if (progress_.cancelled()) return;
                     for (int i = 0; i < nx; ++i) f(density, i, row % ny, row / ny);

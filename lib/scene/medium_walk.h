@@ -52,7 +52,7 @@ public:
                int samplesPerLight = 0)
         : scene_(scene), shading_(scene.shading), caches_(caches), samplesPerLight_(samplesPerLight),
           map_(*scene.volume->grids().density),
-          spans_(scene.volume->grids().densitySpans.get()), density_(*scene.volume->grids().density),
+          spans_(scene.volume->grids().densitySpans.get()), density_(scene.volume->grids()),
           medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
           shadows_(*scene.volume, medium_, step * scene.volume->voxelSize(), minPositiveComponent(shading_.extinction),
                    cutoff),
@@ -216,7 +216,7 @@ private:
     int samplesPerLight_;
     IndexMap map_;
     SpanWalker spans_;
-    GridSampler density_;
+    DensitySampler density_;
     DensityMapping medium_;
     ShadowMarcher shadows_;
     std::unique_ptr<GridSampler> emission_;

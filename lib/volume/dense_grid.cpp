@@ -1,4 +1,5 @@
-// DenseFloatGrid (volume/vdb_access.h): a float grid copied into a dense array.
+// DenseFloatGrid (volume/vdb_access.h): a float grid copied into a dense array, and a volume's
+// dense density, made once.
 #include "volume/vdb_access.h"
 
 namespace lg {
@@ -33,6 +34,11 @@ std::unique_ptr<DenseFloatGrid> DenseFloatGrid::make(const openvdb::FloatGrid& g
         for (auto c = covered.begin(); c; ++c) at(*c) = *tile;
     }
     return dense;
+}
+
+const DenseFloatGrid* VolumeGrids::denseDensity() const {
+    std::call_once(denseOnce_, [this] { dense_ = DenseFloatGrid::make(*density, kMaxDenseDensityVoxels); });
+    return dense_.get();
 }
 
 }  // namespace lg

@@ -50,7 +50,7 @@ public:
     // `step` in world units; roulette starts when exp(-minExtinction * depth) < cutoff
     // (cutoff 0 or no positive extinction: never).
     ShadowMarcher(const Volume& volume, DensityMapping mapping, double step, float minExtinction, float cutoff)
-        : spans_(volume.grids().densitySpans.get()), density_(*volume.grids().density),
+        : spans_(volume.grids().densitySpans.get()), density_(volume.grids()),
           worldPerIndex_(volume.voxelSize()), mapping_(mapping), step_(step) {
         const bool roulette = cutoff > 0 && minExtinction > 0 && std::isfinite(minExtinction);
         rouletteDepth_ = roulette ? -std::log(double(cutoff)) / minExtinction : kFarDistance;
@@ -124,7 +124,7 @@ private:
     }
 
     SpanWalker spans_;
-    GridSampler density_;
+    DensitySampler density_;
     double worldPerIndex_;
     DensityMapping mapping_;
     double step_;
@@ -148,7 +148,7 @@ public:
     // `step` in world units; `mapping` the density the rays see.
     LegacyShadowMarcher(const Volume& volume, DensityMapping mapping, double step, Rgb extinction, float cutoff,
                         bool jitter)
-        : spans_(volume.grids().densitySpans.get()), density_(*volume.grids().density),
+        : spans_(volume.grids().densitySpans.get()), density_(volume.grids()),
           voxel_(volume.voxelSize()), mapping_(mapping), step_(step), extinction_(extinction), cutoff_(cutoff),
           jitter_(jitter) {}
 
@@ -175,7 +175,7 @@ public:
 
 private:
     SpanWalker spans_;
-    GridSampler density_;
+    DensitySampler density_;
     double voxel_;
     DensityMapping mapping_;
     double step_;

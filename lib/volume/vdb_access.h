@@ -32,9 +32,10 @@ struct VolumeGrids {
     std::unique_ptr<SpanIntersector> densitySpans, renderSpans;  // shallow-copied per thread
     std::unique_ptr<BrickMajorant> majorant;  // bound of the raw density for adaptive steps; may be empty
 
-    // The density as a dense array (DenseFloatGrid), made on first use by lookups at points in no
-    // particular order (hosts' MSG lookups), where every point would walk the tree; null when
-    // its box holds more than kMaxDenseDensityVoxels. Rays walk the tree: they are coherent.
+    // The density as a dense array (DenseFloatGrid), made on first use: read by every ray
+    // (DensitySampler) and by hosts' lookups at points in no particular order, where each point
+    // would walk the tree; null when its box holds more than kMaxDenseDensityVoxels, where both
+    // read the tree. On the demo cloud (128^3) it took the whole frame 0.87x (docs/benchmarks.md).
     static constexpr double kMaxDenseDensityVoxels = 4 << 20;  // 16 MB of floats
     const DenseFloatGrid* denseDensity() const;
 
@@ -141,10 +142,8 @@ public:
     // The stencil's first value (null: the stencil leaves the box, where all is background),
     // with its four cache lines requested: find the stencils of a batch first, then sample.
     const float* prefetch(const openvdb::Coord& ijk) const {
-        const int x = ijk.x() - lo_.x(), y = ijk.y() - lo_.y(), z = ijk.z() - lo_.z();
-        if (unsigned(x) >= unsigned(nx_ - 1) || unsigned(y) >= unsigned(ny_ - 1) || unsigned(z) >= unsigned(nz_ - 1))
-            return nullptr;
-        const float* v = &values_[(size_t(x) * ny_ + size_t(y)) * nz_ + size_t(z)];
+        const float* v = stencil(ijk);
+        if (!v) return nullptr;
         __builtin_prefetch(v);
         __builtin_prefetch(v + nz_);
         __builtin_prefetch(v + dx_);
@@ -152,7 +151,16 @@ public:
         return v;
     }
 
-    // The trilinear value at index position u, ijk = floor(u), v = prefetch(ijk).
+    // The same without the prefetches, for points that come along rays (their stencils are
+    // mostly in cache already).
+    const float* stencil(const openvdb::Coord& ijk) const {
+        const int x = ijk.x() - lo_.x(), y = ijk.y() - lo_.y(), z = ijk.z() - lo_.z();
+        if (unsigned(x) >= unsigned(nx_ - 1) || unsigned(y) >= unsigned(ny_ - 1) || unsigned(z) >= unsigned(nz_ - 1))
+            return nullptr;
+        return &values_[(size_t(x) * ny_ + size_t(y)) * nz_ + size_t(z)];
+    }
+
+    // The trilinear value at index position u, ijk = floor(u), v = prefetch(ijk) or stencil(ijk).
     float sample(const float* v, const openvdb::Coord& ijk, const openvdb::Vec3d& u) const {
         if (!v) return background_;
         const size_t dy = nz_, dx = dx_, dz = 1;
@@ -171,6 +179,25 @@ private:
     size_t nx_ = 0, ny_ = 0, nz_ = 0, dx_ = 0;  // z fastest, as in a brick
     float background_ = 0;
     std::vector<float> values_;
+};
+
+// Trilinear lookups of a volume's density by index position, for its rays (shadow rays, walks,
+// camera rays, the light caches' marches): from the dense copy where the volume has one
+// (VolumeGrids::denseDensity), else the tree, with the same values bit for bit. The dense copy
+// reads eight values of one array where a third of the tree's stencils straddle two bricks and
+// take eight accessor lookups. One instance per thread.
+class DensitySampler {
+public:
+    explicit DensitySampler(const VolumeGrids& grids) : tree_(*grids.density), dense_(grids.denseDensity()) {}
+    float sample(const openvdb::Vec3d& u) const {
+        if (!dense_) return tree_.sample(u);
+        const openvdb::Coord ijk = openvdb::Coord::floor(u);
+        return dense_->sample(dense_->stencil(ijk), ijk, u);
+    }
+
+private:
+    GridSampler tree_;
+    const DenseFloatGrid* dense_;  // null: the tree
 };
 
 }  // namespace lg

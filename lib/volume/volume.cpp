@@ -119,11 +119,6 @@ openvdb::FloatGrid::Ptr asFloatGrid(const openvdb::GridBase::Ptr& base, const st
 
 }  // namespace
 
-const DenseFloatGrid* VolumeGrids::denseDensity() const {
-    std::call_once(denseOnce_, [this] { dense_ = DenseFloatGrid::make(*density, kMaxDenseDensityVoxels); });
-    return dense_.get();
-}
-
 Volume::Volume(std::unique_ptr<VolumeGrids> grids, std::string description)
     : grids_(std::move(grids)), description_(std::move(description)) {
     const openvdb::FloatGrid& density = *grids_->density;
