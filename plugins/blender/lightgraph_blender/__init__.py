@@ -205,6 +205,12 @@ def bake(context, obj) -> Dict[str, Any]:
     # the lobe is 1.
     _wire_material(material, node, shading["anisotropy"])
     context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
+    # Blender 5.0+: ray marching ("Biased") integrates the smooth baked emission along each camera
+    # ray, where null-scattering tracking meets it only at random collisions. Against Cycles' own
+    # bounces in its fastest mode, equal error came 1.7-2.0x sooner this way and 0.5x the other
+    # (bench/blender/equal_error.py, plugins/blender/README.md). Earlier versions only ray-march.
+    if hasattr(context.scene.cycles, "volume_biased"):
+        context.scene.cycles.volume_biased = True
     return {"graph_reused": reused, "graph_seconds": graph_seconds,
             "bake_seconds": time.perf_counter() - start - graph_seconds, "path": output}
 

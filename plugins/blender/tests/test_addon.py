@@ -44,6 +44,7 @@ def test_bake_and_render_in_cycles(registered, tmp_path):
     assert Path(baked).is_file() and obj.data.filepath == baked
     assert {g.name for g in obj.data.grids} >= {"density", "ms", "ms_emission"}
     assert scene.cycles.volume_bounces == 0
+    assert getattr(scene.cycles, "volume_biased", True)  # ray marching where Blender offers the choice
     # The shader reads the baked emission (one attribute), not the lookup rebuilt from nodes.
     material = obj.active_material
     node = convert.principled_volume(material)
