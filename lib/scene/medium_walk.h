@@ -52,7 +52,7 @@ public:
                int samplesPerLight = 0)
         : scene_(scene), shading_(scene.shading), caches_(caches), samplesPerLight_(samplesPerLight),
           map_(*scene.volume->grids().density),
-          spans_(scene.volume->grids().densitySpans.get()), density_(scene.volume->grids()),
+          spans_(scene.volume->grids().densitySpans.get(), /*brickByBrick=*/true), density_(scene.volume->grids()),
           medium_{shading_.densityScale * shading_.shadowDensityScale, shading_.densityMax},
           shadows_(*scene.volume, medium_, step * scene.volume->voxelSize(), minPositiveComponent(shading_.extinction),
                    cutoff),
@@ -183,10 +183,11 @@ private:
         if (!std::isfinite(target)) return false;  // no extinction: nothing collides
         if (!spans_.start(index, indexPerWorld, map_.worldPerIndex, 0, kFarDistance)) return false;
         const double offset = rng.uniform() * step;
-        double depth = 0, t0, t1;
+        double depth = 0, t0, t1, unsampled = offset;  // spans come brick by brick: none is sampled twice
         while (spans_.next(t0, t1)) {
             const double k = std::ceil((t0 - offset) / step);
-            for (double s = offset + std::max(k, 0.0) * step; s <= t1; s += step) {
+            for (double s = std::max(unsampled, offset + std::max(k, 0.0) * step); s <= t1; s += step) {
+                unsampled = s + step;
                 const float r = medium_(density_.sample(index + indexPerWorld * s));
                 if (r <= 0) continue;
                 const double segment = double(r) * step;

@@ -50,7 +50,7 @@ public:
     // `step` in world units; roulette starts when exp(-minExtinction * depth) < cutoff
     // (cutoff 0 or no positive extinction: never).
     ShadowMarcher(const Volume& volume, DensityMapping mapping, double step, float minExtinction, float cutoff)
-        : spans_(volume.grids().densitySpans.get()), density_(volume.grids()),
+        : spans_(volume.grids().densitySpans.get(), /*brickByBrick=*/true), density_(volume.grids()),
           worldPerIndex_(volume.voxelSize()), mapping_(mapping), step_(step) {
         const bool roulette = cutoff > 0 && minExtinction > 0 && std::isfinite(minExtinction);
         rouletteDepth_ = roulette ? -std::log(double(cutoff)) / minExtinction : kFarDistance;
@@ -108,11 +108,12 @@ private:
         if (!spans_.start(index, indexPerWorld, worldPerIndex_, 0, tmax)) return 0;
         const double offset = rng.uniform() * step_;  // jittered lattice anchored at the point
         double depth = 0;
-        double t0, t1;
+        double t0, t1, unsampled = offset;  // spans come brick by brick: none is sampled twice
         while (spans_.next(t0, t1)) {
             t1 = std::min(t1, tmax);
             const double k = std::ceil((t0 - offset) / step_);
-            for (double t = offset + std::max(k, 0.0) * step_; t <= t1; t += step_) {
+            for (double t = std::max(unsampled, offset + std::max(k, 0.0) * step_); t <= t1; t += step_) {
+                unsampled = t + step_;
                 const float rho = mapping_(density_.sample(index + indexPerWorld * t));
                 if (rho <= 0) continue;
                 depth += double(rho) * step_;

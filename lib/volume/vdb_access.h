@@ -1,6 +1,6 @@
 // OpenVDB-level access to a Volume for the code that marches rays: the grids, the dilated
-// traversal masks, a per-thread span iterator (hierarchical DDA over leaf bricks) and a
-// per-thread trilinear sampler. Include only where rays are marched: it pulls in OpenVDB.
+// traversal masks, a per-thread span iterator (a DDA over the masks' 8³ bricks) and per-thread
+// trilinear samplers. Include only where rays are marched: it pulls in OpenVDB.
 #pragma once
 
 #include <memory>
@@ -12,6 +12,7 @@
 #include <openvdb/tools/RayIntersector.h>
 
 #include "core/math.h"
+#include "volume/brick_spans.h"
 #include "volume/majorant.h"
 #include "volume/volume.h"
 
@@ -19,6 +20,14 @@ namespace lg {
 
 // Spans are produced at leaf-brick level (8^3 voxels).
 using SpanIntersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, 0>;
+
+// A traversal mask's spans: its bricks' occupancy where its box is small enough (the flat walk
+// of brick_spans.h), else OpenVDB's intersector over the tree; the same runs either way.
+struct MaskSpans {
+    static constexpr double kMaxBricks = 16e6;  // 16 MB
+    std::unique_ptr<BrickOccupancy> bricks;
+    std::unique_ptr<SpanIntersector> tree;  // null when `bricks` serves
+};
 
 class DenseFloatGrid;
 
@@ -29,7 +38,7 @@ struct VolumeGrids {
     // Where density can be non-zero under trilinear filtering (its topology dilated by one
     // voxel in all 26 directions), and the same joined with the emission grid's. Null if empty.
     openvdb::BoolGrid::Ptr densityMask, renderMask;
-    std::unique_ptr<SpanIntersector> densitySpans, renderSpans;  // shallow-copied per thread
+    std::unique_ptr<MaskSpans> densitySpans, renderSpans;  // walked per thread (SpanWalker)
     std::unique_ptr<BrickMajorant> majorant;  // bound of the raw density for adaptive steps; may be empty
 
     // The density as a dense array (DenseFloatGrid), made on first use: read by every ray
@@ -48,7 +57,10 @@ private:
 // indexOrigin + indexPerWorld * t of the density grid. One instance per thread.
 class SpanWalker {
 public:
-    explicit SpanWalker(const SpanIntersector* master);
+    // `brickByBrick`: spans of one brick at a time where the mask has its bricks' occupancy (else
+    // whole runs), for rays that often stop early; their spans may abut, so a caller must not
+    // take a sample at a span's end twice.
+    explicit SpanWalker(const MaskSpans* spans, bool brickByBrick = false);
 
     // Starts a ray (unit world direction) over world distances [tmin, tmax]. Returns false
     // when the ray misses the mask's bounding box or the mask is empty.
@@ -58,7 +70,9 @@ public:
     bool next(double& t0, double& t1);
 
 private:
-    std::unique_ptr<SpanIntersector> intersector_;
+    std::unique_ptr<BrickSpanWalk> bricks_;
+    bool brickByBrick_ = false;
+    std::unique_ptr<SpanIntersector> intersector_;  // a shallow copy of the tree's, without bricks
     double worldPerIndex_ = 1;
 };
 

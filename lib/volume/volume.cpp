@@ -66,9 +66,12 @@ openvdb::BoolGrid::Ptr filterMask(const openvdb::FloatGrid& grid) {
     return mask;
 }
 
-std::unique_ptr<SpanIntersector> makeSpans(const openvdb::BoolGrid::Ptr& mask) {
+std::unique_ptr<MaskSpans> makeSpans(const openvdb::BoolGrid::Ptr& mask) {
     if (!mask || mask->empty()) return nullptr;
-    return std::make_unique<SpanIntersector>(*mask, /*dilationCount=*/0);
+    auto spans = std::make_unique<MaskSpans>();
+    spans->bricks = BrickOccupancy::make(*mask, MaskSpans::kMaxBricks);
+    if (!spans->bricks) spans->tree = std::make_unique<SpanIntersector>(*mask, /*dilationCount=*/0);
+    return spans;
 }
 
 // Completes VolumeGrids from its density and emission grids.
@@ -145,14 +148,18 @@ Volume::Volume(std::unique_ptr<VolumeGrids> grids, std::string description)
 
 Volume::~Volume() = default;
 
-SpanWalker::SpanWalker(const SpanIntersector* master)
-    : intersector_(master ? std::make_unique<SpanIntersector>(*master) : nullptr) {}
+SpanWalker::SpanWalker(const MaskSpans* spans, bool brickByBrick) : brickByBrick_(brickByBrick) {
+    if (spans && spans->bricks) bricks_ = std::make_unique<BrickSpanWalk>(*spans->bricks);
+    else if (spans && spans->tree) intersector_ = std::make_unique<SpanIntersector>(*spans->tree);
+}
 
 bool SpanWalker::start(const openvdb::Vec3d& indexOrigin, const openvdb::Vec3d& indexPerWorld,
                        double worldPerIndex, double tmin, double tmax) {
-    if (!intersector_) return false;
     worldPerIndex_ = worldPerIndex;
     // Unit index-space direction; index time = world time / worldPerIndex.
+    if (bricks_)
+        return bricks_->start(indexOrigin, indexPerWorld * worldPerIndex, tmin / worldPerIndex, tmax / worldPerIndex);
+    if (!intersector_) return false;
     const openvdb::math::Ray<double> ray(indexOrigin, indexPerWorld * worldPerIndex,
                                          tmin / worldPerIndex, tmax / worldPerIndex);
     return intersector_->setIndexRay(ray);
@@ -160,7 +167,7 @@ bool SpanWalker::start(const openvdb::Vec3d& indexOrigin, const openvdb::Vec3d& 
 
 bool SpanWalker::next(double& t0, double& t1) {
     double i0, i1;
-    if (!intersector_->march(i0, i1)) return false;
+    if (bricks_ ? !bricks_->next(i0, i1, brickByBrick_) : !intersector_->march(i0, i1)) return false;
     t0 = i0 * worldPerIndex_;
     t1 = i1 * worldPerIndex_;
     return true;

@@ -43,6 +43,14 @@ target_compile_options(test_dense_density PRIVATE ${LG_WARNINGS})
 add_test(NAME test_dense_density COMMAND test_dense_density)
 set_tests_properties(test_dense_density PROPERTIES LABELS "c" TIMEOUT 300)
 
+# The rays' flat walk over a mask's bricks against OpenVDB's VolumeRayIntersector (header-only).
+add_executable(test_brick_spans test_brick_spans.cpp)
+target_include_directories(test_brick_spans PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(test_brick_spans PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
+target_compile_options(test_brick_spans PRIVATE ${LG_WARNINGS})
+add_test(NAME test_brick_spans COMMAND test_brick_spans)
+set_tests_properties(test_brick_spans PROPERTIES LABELS "c" TIMEOUT 300)
+
 # The emission grid lg_msg_write_with_emission writes, read back with OpenVDB (public API).
 add_executable(test_emission_grid test_emission_grid.cpp)
 target_link_libraries(test_emission_grid PRIVATE lightgraph PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb)
