@@ -79,9 +79,12 @@ class BrickSpanWalk {
 public:
     explicit BrickSpanWalk(const BrickOccupancy& bricks) : bricks_(bricks) {}
 
-    // Starts the ray over t in [tmin, tmax]; false when it misses the box.
+    // Starts the ray over t in [tmin, tmax]; false when it misses the box (or is not finite).
     bool start(const openvdb::Vec3d& o, const openvdb::Vec3d& d, double tmin, double tmax) {
         constexpr double kBrick = BrickOccupancy::kBrick;
+        if (!(std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2]) && std::isfinite(d[0]) &&
+              std::isfinite(d[1]) && std::isfinite(d[2]) && std::isfinite(tmin) && !std::isnan(tmax)))
+            return false;
         double t0 = tmin, t1 = tmax;
         for (int a = 0; a < 3; ++a) {  // clip to the box of bricks
             const double lo = double(bricks_.lo(a)) * kBrick, hi = double(bricks_.lo(a) + bricks_.dim(a)) * kBrick;

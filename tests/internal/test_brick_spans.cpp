@@ -89,6 +89,18 @@ void brick_runs_equal_openvdb_runs(void** state) {
     assert_true(runs > rays);  // rays meet several runs: the holes between them are found
 }
 
+void rays_that_are_not_finite_meet_nothing(void** state) {
+    (void)state;
+    const auto bricks = lg::BrickOccupancy::make(*makeMask(), 1e9);
+    lg::BrickSpanWalk walk(*bricks);
+    const double nan = std::nan(""), inf = HUGE_VAL;
+    assert_false(walk.start({nan, 1, 1}, {1, 0, 0}, 0, 1e6));
+    assert_false(walk.start({4, 8, 12}, {0, nan, 0}, 0, 1e6));
+    assert_false(walk.start({inf, 8, 12}, {-1, 0, 0}, 0, 1e6));
+    assert_false(walk.start({4, 8, 12}, {1, 0, 0}, 0, nan));
+    assert_true(walk.start({4, 8, 12}, {1, 0, 0}, 0, inf));  // an endless ray is fine
+}
+
 void empty_and_huge_masks_are_declined(void** state) {
     (void)state;
     assert_null(lg::BrickOccupancy::make(*openvdb::BoolGrid::create(false), 1e9).get());
@@ -101,6 +113,7 @@ int main() {
     openvdb::initialize();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(brick_runs_equal_openvdb_runs),
+        cmocka_unit_test(rays_that_are_not_finite_meet_nothing),
         cmocka_unit_test(empty_and_huge_masks_are_declined),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
