@@ -14,12 +14,12 @@
 
 #include <openvdb/openvdb.h>
 
+#include "volume/bricks.h"
+
 namespace lg {
 
 class BrickOccupancy {
 public:
-    static constexpr int kBrick = 8;  // voxels per brick edge: the trees' leaves
-
     // Null for an empty mask, or one whose box holds more than maxBricks bricks (a sparse volume
     // spread over a huge box), where the tree's own intersector is used instead.
     static std::unique_ptr<BrickOccupancy> make(const openvdb::BoolGrid& mask, double maxBricks) {
@@ -33,8 +33,8 @@ public:
         auto out = std::unique_ptr<BrickOccupancy>(new BrickOccupancy);
         double bricks = 1;
         for (int a = 0; a < 3; ++a) {
-            out->lo_[a] = floorDiv(box.min()[a]);
-            out->dims_[a] = floorDiv(box.max()[a]) - out->lo_[a] + 1;
+            out->lo_[a] = brickOf(box.min()[a]);
+            out->dims_[a] = brickOf(box.max()[a]) - out->lo_[a] + 1;
             bricks *= out->dims_[a];
         }
         if (bricks > maxBricks) return nullptr;
@@ -44,9 +44,7 @@ public:
             if (tile.isVoxelValue()) continue;
             openvdb::CoordBBox b;
             tile.getBoundingBox(b);
-            for (int z = b.min().z(); z <= b.max().z(); z += kBrick)
-                for (int y = b.min().y(); y <= b.max().y(); y += kBrick)
-                    for (int x = b.min().x(); x <= b.max().x(); x += kBrick) out->mark(openvdb::Coord(x, y, z));
+            forEachBrickIn(b, [&](const openvdb::Coord& voxel) { out->mark(voxel); });
         }
         return out;
     }
@@ -55,16 +53,14 @@ public:
     bool occupied(int i, int j, int k) const { return cells_[offset(i, j, k)] != 0; }
     int lo(int axis) const { return lo_[axis]; }
     int dim(int axis) const { return dims_[axis]; }
-    size_t bytes() const { return cells_.size(); }
 
 private:
     BrickOccupancy() = default;
-    static int floorDiv(int v) { return v >= 0 ? v / kBrick : -((-v + kBrick - 1) / kBrick); }
     size_t offset(int i, int j, int k) const { return (size_t(k) * size_t(dims_[1]) + size_t(j)) * size_t(dims_[0]) + size_t(i); }
     void mark(const openvdb::Coord& voxel) {
         int c[3];
         for (int a = 0; a < 3; ++a) {
-            c[a] = floorDiv(voxel[a]) - lo_[a];
+            c[a] = brickOf(voxel[a]) - lo_[a];
             if (c[a] < 0 || c[a] >= dims_[a]) return;  // a tile reaching beyond the box
         }
         cells_[offset(c[0], c[1], c[2])] = 1;
@@ -81,7 +77,7 @@ public:
 
     // Starts the ray over t in [tmin, tmax]; false when it misses the box (or is not finite).
     bool start(const openvdb::Vec3d& o, const openvdb::Vec3d& d, double tmin, double tmax) {
-        constexpr double kBrick = BrickOccupancy::kBrick;
+        constexpr double kBrick = kBrickVoxels;
         if (!(std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2]) && std::isfinite(d[0]) &&
               std::isfinite(d[1]) && std::isfinite(d[2]) && std::isfinite(tmin) && !std::isnan(tmax)))
             return false;

@@ -9,11 +9,13 @@
 
 #include <openvdb/openvdb.h>
 
+#include "volume/bricks.h"
+
 namespace lg {
 
 class BrickMajorant {
 public:
-    static constexpr int kBrick = 8;
+    static constexpr int kBrick = kBrickVoxels;
     // The reach (voxels) from a point within which the bound holds.
     static constexpr double kReach = kBrick - 1;
     static constexpr double kMaxBricks = 16e6;  // 64 MB
@@ -23,8 +25,8 @@ public:
         if (box.empty()) return;
         double bricks = 1;
         for (int a = 0; a < 3; ++a) {
-            lo_[a] = floorDiv(box.min()[a]) - 1;  // one brick of margin: the dilation's reach
-            dims_[a] = floorDiv(box.max()[a]) + 1 - lo_[a] + 1;
+            lo_[a] = brickOf(box.min()[a]) - 1;  // one brick of margin: the dilation's reach
+            dims_[a] = brickOf(box.max()[a]) + 1 - lo_[a] + 1;
             bricks *= dims_[a];
         }
         if (bricks > kMaxBricks) {  // a sparse volume spread over a huge box: no bound (fixed steps)
@@ -33,7 +35,7 @@ public:
         }
         std::vector<float> own(size(), 0.0f);
         const auto raise = [&](const openvdb::Coord& voxel, float value) {
-            float& m = own[offset(floorDiv(voxel.x()) - lo_[0], floorDiv(voxel.y()) - lo_[1], floorDiv(voxel.z()) - lo_[2])];
+            float& m = own[offset(brickOf(voxel.x()) - lo_[0], brickOf(voxel.y()) - lo_[1], brickOf(voxel.z()) - lo_[2])];
             m = std::max(m, value);
         };
         for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
@@ -45,9 +47,7 @@ public:
             if (tile.isVoxelValue()) continue;
             openvdb::CoordBBox b;
             tile.getBoundingBox(b);
-            for (int z = b.min().z(); z <= b.max().z(); z += kBrick)
-                for (int y = b.min().y(); y <= b.max().y(); y += kBrick)
-                    for (int x = b.min().x(); x <= b.max().x(); x += kBrick) raise(openvdb::Coord(x, y, z), *tile);
+            forEachBrickIn(b, [&](const openvdb::Coord& voxel) { raise(voxel, *tile); });
         }
         // The 3x3x3 maximum filter, one axis at a time.
         values_ = std::move(own);
@@ -75,7 +75,7 @@ public:
         int c[3];
         for (int a = 0; a < 3; ++a) {
             if (!(std::fabs(index[a]) < 1e9)) return 0;
-            c[a] = floorDiv(int(std::floor(index[a]))) - lo_[a];
+            c[a] = brickOf(int(std::floor(index[a]))) - lo_[a];
             if (c[a] < 0 || c[a] >= dims_[a]) return 0;
         }
         return values_[offset(c[0], c[1], c[2])];
@@ -84,7 +84,6 @@ public:
     size_t bytes() const { return values_.size() * sizeof(float); }
 
 private:
-    static int floorDiv(int v) { return v >= 0 ? v / kBrick : -((-v + kBrick - 1) / kBrick); }
     size_t size() const { return size_t(dims_[0]) * size_t(dims_[1]) * size_t(dims_[2]); }
     size_t offset(int i, int j, int k) const { return (size_t(k) * size_t(dims_[1]) + size_t(j)) * size_t(dims_[0]) + size_t(i); }
 
