@@ -9,7 +9,9 @@ bake says of itself (lg_msg_quality). Scenes:
   study     cloud, plume, fire (bench/trade/scenes.py) and thick (the demo cloud at density
             scale 32, albedo 0.99: the fourth study scene)
   held-out  cloud7 (another procedural cloud, one sun, σ_s 12, σ_a 1), plume_sun (plume, another
-            sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999)
+            sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999),
+            cloud_point (a third procedural cloud under one point light), plume_sky (the plume
+            under a constant sky alone)
   phase     (on request) cloud_g85: the study's cloud at anisotropy 0.85; cloud_back: its sun moved
             behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
             plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2)
@@ -54,6 +56,23 @@ def fire_sun(ctx):
     lights = [lg.DistantLight(direction=(-0.6, 0.5, -0.6), intensity=5.0, context=ctx)]
     scene = lg.Scene(volume, lights, scattering=(15.0,) * 3, absorption=(1.0,) * 3, emission_scale=0.0, context=ctx)
     return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def cloud_point(ctx):
+    """Another procedural cloud (seed 11) lit by one point light just off its upper right flank,
+    σ_s 12, σ_a 1: a light at finite distance, its 1/d² falloff across the cloud."""
+    volume = lg.Volume.procedural("cloud", resolution=128, seed=11, context=ctx)
+    lights = [lg.PointLight(position=(1.4, 0.9, 0.5), intensity=12.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(12.0,) * 3, absorption=(1.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(-1.0, 0.4, 4.4), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
+def plume_sky(ctx):
+    """The plume under a constant sky alone (no sun), σ_s 10, σ_a 1: light from every direction."""
+    volume = lg.Volume.open(scenes.DATA / "plume_f050.vdb", context=ctx)
+    lights = [lg.EnvironmentLight(color=(0.8, 0.9, 1.0), intensity=1.0, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(10.0,) * 3, absorption=(1.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.3, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
 
 
 def cloud_back(ctx, anisotropy: float = 0.0):
@@ -107,6 +126,8 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("plume_sun", size(216, 288), plume_sun, 512, True),
         Case("fire_sun", size(216, 288), fire_sun, 512, True),
         Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 256, True),
+        Case("cloud_point", size(320, 180), cloud_point, 1024, True),
+        Case("plume_sky", size(216, 288), plume_sky, 512, True),
         # Anisotropic scattering (not in the default run: --scenes cloud_g85 cloud_back cloud_back_g85).
         Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
         Case("cloud_back", size(320, 180), cloud_back, 1024, True),
@@ -116,7 +137,8 @@ def cases(scale: float) -> Dict[str, Case]:
     ]}
 
 
-DEFAULT_SCENES = ["cloud", "plume", "fire", "thick", "cloud7", "plume_sun", "fire_sun", "thick999"]
+DEFAULT_SCENES = ["cloud", "plume", "fire", "thick", "cloud7", "plume_sun", "fire_sun", "thick999", "cloud_point",
+                  "plume_sky"]
 
 
 def parse_sets(items: List[str]) -> Dict[str, object]:

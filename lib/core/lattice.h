@@ -26,6 +26,8 @@ public:
     size_t bytes() const { return values_.size() * sizeof(T); }
     size_t offset(int i, int j, int k) const { return (size_t(k) * size_t(dims_[1]) + size_t(j)) * size_t(dims_[0]) + size_t(i); }
     T& at(int i, int j, int k) { return values_[offset(i, j, k)]; }
+    std::vector<T>& values() { return values_; }  // x fastest, as offset() says
+    const std::vector<T>& values() const { return values_; }
     const T& at(int i, int j, int k) const { return values_[offset(i, j, k)]; }
     // The index-space position of node (i, j, k).
     void node(int i, int j, int k, double out[3]) const {

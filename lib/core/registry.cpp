@@ -260,10 +260,10 @@ std::vector<ParamSpec> buildRegistry() {
                     "environment light); off: marched at every step (exact, for references)."),
         intParam("render", "shadow_cache_resolution", 256, 8, 1024,
                  "Most shadow-cache nodes along the density's longest axis (never finer than its voxels)."),
-        intParam("render", "environment_cache_resolution", 32, 4, 256,
+        intParam("render", "environment_cache_resolution", 64, 4, 256,
                  "Most environment-cache nodes along the density's longest axis."),
-        intParam("render", "environment_cache_samples", 64, 1, 65536,
-                 "Directions each environment-cache node gathers (importance-sampled by the light)."),
+        intParam("render", "environment_cache_samples", 32, 1, 65536,
+                 "Directions the environment cache gathers at every node (importance-sampled by the light)."),
         stringParam("render", "quadrature", "unbiased",
                     "unbiased: jittered lattices, Russian roulette, light caches as shadow_cache says; legacy: "
                     "the original LightGraph's quadrature (steps anchored at each ray's origin, jittered by "

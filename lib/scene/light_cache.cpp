@@ -22,9 +22,7 @@ constexpr int kSweepSlabs = 8;
 // Density samples per density voxel along the cache's own marches (midpoint rule, no jitter:
 // the caches are deterministic and noise-free).
 constexpr double kSamplesPerVoxel = 1.0;
-// An environment direction stops once its transmittance at the smallest extinction is below this.
-constexpr double kEnvironmentCutoff = 1e-4;
-// Index-space step of the environment cache's marches, in density voxels.
+// Index-space step of the environment cache's sweeps (one per direction), in density voxels.
 constexpr double kEnvironmentStep = 2.0;
 
 // A lattice over the density's support (active voxels dilated by one, plus a voxel of margin, so
@@ -147,11 +145,12 @@ public:
           mapping_{scene.shading.densityScale * scene.shading.shadowDensityScale, scene.shading.densityMax} {}
 
     // A distant light: slabs swept from the light's side along the dominant index axis of its
-    // direction; each node marches kSweepSlabs slabs exactly, then reads the depth upstream.
-    // A march whose nodes around it (one more on every side: a density voxel's trilinear reach
-    // is under one node spacing) hold no node near the density would sample only zeros, and is
-    // skipped: its depth is 0 either way, bit for bit.
-    void sweepDistant(Lattice<float>& depth, Vec3 toLight, const NearNodeCounts& near) {
+    // direction; each node marches kSweepSlabs slabs exactly (samples `sampleStep` density voxels
+    // apart), then reads the depth upstream. A march whose nodes around it (one more on every side:
+    // a density voxel's trilinear reach is under one node spacing) hold no node near the density
+    // would sample only zeros, and is skipped: its depth is 0 either way, bit for bit.
+    void sweepDistant(Lattice<float>& depth, Vec3 toLight, const NearNodeCounts& near,
+                      double sampleStep = 1.0 / kSamplesPerVoxel, bool reportProgress = true) {
         openvdb::Vec3d d = map_.direction(toLight);
         d.normalize();
         int a = 0;
@@ -182,7 +181,7 @@ public:
                             float value = 0;
                             if (k > 0) {
                                 if (meetsDensity(depth, p, d, length, near))
-                                    value = float(marchDepth(density, mapping_, p, d, length, 1.0 / kSamplesPerVoxel,
+                                    value = float(marchDepth(density, mapping_, p, d, length, sampleStep,
                                                              map_.worldPerIndex));
                                 value += upstreamDepth(depth, p, d, length, a, b, c, target);
                             }
@@ -191,7 +190,7 @@ public:
                     }
                 });
             });
-            progress_.advance(uint64_t(depth.dim(b)) * uint64_t(depth.dim(c)));
+            if (reportProgress) progress_.advance(uint64_t(depth.dim(b)) * uint64_t(depth.dim(c)));
         }
     }
 
@@ -218,47 +217,62 @@ public:
         });
     }
 
-    // An environment light: every node near the density gathers a fixed set of directions
-    // (importance-sampled by the light through a 2D Fibonacci lattice) and their transmittance.
-    void gatherEnvironment(Lattice<Rgb>& incident, const Light& light, const std::vector<uint8_t>& near) {
-        const auto& xform = grids_.density->transform();
+    // An environment light: a fixed set of directions (importance-sampled by the light through a
+    // 2D Fibonacci lattice; a distant light's radiance does not depend on the point), each swept
+    // over the lattice like a distant light, its transmittance added at every node. One sweep per
+    // direction costs about one pass over the lattice, where a march per node and direction
+    // costs the lattice's width: that is what affords a lattice fine enough for thin smoke.
+    // The directions estimate the share of the sky's light that arrives; its total ∫ L dω is
+    // known exactly, so an unshadowed node gets it exactly whatever the number of directions.
+    // Only the nodes near the density (the ones lookups read) are summed; the others stay 0.
+    void gatherEnvironment(Lattice<Rgb>& incident, const EnvironmentLight& light, const std::vector<uint8_t>& near,
+                           const NearNodeCounts& nearCounts) {
         const Rgb& sigmaT = scene_.shading.extinction;
-        const float sigmaMin = minPositiveComponent(sigmaT);
-        const double stopDepth = sigmaMin > 0 && std::isfinite(sigmaMin) ? -std::log(kEnvironmentCutoff) / sigmaMin
-                                                                          : kFarDistance;
-        double hi[3], lo[3];
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = incident.lo(a);
-            hi[a] = incident.lo(a) + incident.spacing() * (incident.dim(a) - 1);
-        }
         const int count = settings_.environmentSamples;
-        const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
-        forEachNode(incident.dim(0), incident.dim(1), incident.dim(2), [&](DensitySampler& density, int i, int j, int k) {
-            if (!near[incident.offset(i, j, k)]) return;
-            double p[3];
-            incident.node(i, j, k, p);
-            const openvdb::Vec3d w = xform.indexToWorld(openvdb::Vec3d(p[0], p[1], p[2]));
-            const Vec3 world(w.x(), w.y(), w.z());
-            Rgb sum;
-            for (int s = 0; s < count; ++s) {
-                const double u1 = (s + 0.5) / count;
-                const double u2 = std::fmod(s * golden, 1.0);
-                const LightSample ls = light.sample(world, float(u1), float(u2));
-                if (ls.value.isBlack()) continue;
-                openvdb::Vec3d d = map_.direction(ls.toLight);
-                d.normalize();
-                const double length = exitDistance(p, d, lo, hi);
-                const double depth = marchDepth(density, mapping_, p, d, length, kEnvironmentStep,
-                                                map_.worldPerIndex, stopDepth);
-                if (depth >= stopDepth) continue;
-                const float t = float(depth);
-                sum += ls.value * Rgb(std::exp(-sigmaT.r * t), std::exp(-sigmaT.g * t), std::exp(-sigmaT.b * t));
+        const int dims[3] = {incident.dim(0), incident.dim(1), incident.dim(2)};
+        const double lo[3] = {incident.lo(0), incident.lo(1), incident.lo(2)};
+        Lattice<float> depth(lo, incident.spacing(), dims);
+        std::vector<Rgb>& sum = incident.values();
+        std::fill(sum.begin(), sum.end(), Rgb());
+        std::vector<uint32_t> summed;  // the nodes near the density
+        for (size_t n = 0; n < near.size(); ++n)
+            if (near[n]) summed.push_back(uint32_t(n));
+        const bool grey = sigmaT.r == sigmaT.g && sigmaT.r == sigmaT.b;
+        Rgb unshadowed;
+        for (int s = 0; s < count; ++s) unshadowed += sampleOf(light, s, count).value;
+        Rgb weight;
+        for (int c = 0; c < 3; ++c) weight[c] = unshadowed[c] > 0 ? light.integral()[c] / unshadowed[c] : 0.0f;
+        for (int s = 0; s < count; ++s) {
+            if (progress_.cancelled()) return;
+            const LightSample ls = sampleOf(light, s, count);
+            if (!ls.value.isBlack()) {
+                sweepDistant(depth, ls.toLight, nearCounts, kEnvironmentStep, false);
+                const Rgb value = ls.value * weight;
+                const std::vector<float>& d = depth.values();
+                context_.run([&] {
+                    tbb::parallel_for(tbb::blocked_range<size_t>(0, summed.size(), 4096),
+                                      [&](const tbb::blocked_range<size_t>& r) {
+                                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                                              const uint32_t n = summed[i];
+                                              sum[n] += grey ? value * std::exp(-sigmaT.r * d[n])
+                                                             : value * Rgb(std::exp(-sigmaT.r * d[n]),
+                                                                           std::exp(-sigmaT.g * d[n]),
+                                                                           std::exp(-sigmaT.b * d[n]));
+                                          }
+                                      });
+                });
             }
-            incident.at(i, j, k) = sum * (1.0f / float(count));
-        });
+            progress_.advance(uint64_t(incident.size()) / uint64_t(count));
+        }
     }
 
 private:
+    // Direction s of `count` through a 2D Fibonacci lattice (a distant light: any point).
+    static LightSample sampleOf(const EnvironmentLight& light, int s, int count) {
+        const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+        return light.sample({0, 0, 0}, float((s + 0.5) / count), float(std::fmod(s * golden, 1.0)));
+    }
+
     // Whether the segment p + d t, t in [0, length] (index space), has a node near the density
     // within one node of the lattice cells it crosses.
     static bool meetsDensity(const Lattice<float>& depth, const double p[3], const openvdb::Vec3d& d, double length,
@@ -337,7 +351,7 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     bool needsShadowMask = false, needsEnvironmentMask = false, needsCounts = false;
     for (const auto& light : scene.lights) {
         if (dynamic_cast<const EnvironmentLight*>(light.get())) {
-            bytes += double(environmentShape.nodes()) * (sizeof(Rgb) + 1);
+            bytes += double(environmentShape.nodes()) * sizeof(Rgb);
             work += double(environmentShape.nodes());
             needsEnvironmentMask = true;
         } else {
@@ -349,6 +363,8 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     }
     if (needsShadowMask) bytes += double(shadowShape.nodes());
     if (needsCounts) bytes += double(shadowShape.nodes()) * sizeof(uint32_t);  // about, while building
+    // While building: the near mask, its counts and one direction's depths.
+    if (needsEnvironmentMask) bytes += double(environmentShape.nodes()) * (1 + sizeof(uint32_t) + sizeof(float));
     context.checkMemory(bytes, "the light caches (" + std::to_string(scene.lights.size()) + " lights, " +
                                    megabytes(bytes) + "; shadow_cache = off, a render and bake parameter, works without them)");
 
@@ -357,14 +373,15 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     std::vector<uint8_t> shadowNear, environmentNear;
     if (needsShadowMask) shadowNear = nodesNearDensity(*grids.densityMask, shadowShape);
     if (needsEnvironmentMask) environmentNear = nodesNearDensity(*grids.densityMask, environmentShape);
-    std::unique_ptr<NearNodeCounts> shadowCounts;
+    std::unique_ptr<NearNodeCounts> shadowCounts, environmentCounts;
     if (needsCounts) shadowCounts = std::make_unique<NearNodeCounts>(shadowNear, shadowShape);
+    if (needsEnvironmentMask) environmentCounts = std::make_unique<NearNodeCounts>(environmentNear, environmentShape);
     for (const auto& light : scene.lights) {
         auto cache = std::make_unique<LightCache>();
-        if (dynamic_cast<const EnvironmentLight*>(light.get())) {
+        if (const auto* sky = dynamic_cast<const EnvironmentLight*>(light.get())) {
             cache->kind = LightCache::Kind::Environment;
             cache->incident = Lattice<Rgb>(environmentShape.lo, environmentShape.spacing, environmentShape.dims);
-            builder.gatherEnvironment(cache->incident, *light, environmentNear);
+            builder.gatherEnvironment(cache->incident, *sky, environmentNear, *environmentCounts);
             out->bytes_ += cache->incident.bytes();
         } else {
             cache->depth = Lattice<float>(shadowShape.lo, shadowShape.spacing, shadowShape.dims);

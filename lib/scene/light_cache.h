@@ -4,8 +4,8 @@
 //   (exact march over a few cache slabs, then the depth already found further up the sweep);
 // - point light: the density depth towards the light position, marched from each lattice node
 //   near the density (its 1/d² falloff stays exact at the shading point);
-// - environment light: the shadowed incident light ∫ L(ω) T(x, ω) dω on a coarse lattice (it is
-//   low frequency, like the multiple-scattering grid), from a fixed set of directions.
+// - environment light: the shadowed incident light ∫ L(ω) T(x, ω) dω on a coarser lattice, from
+//   a fixed set of directions, each swept over the lattice like a distant light.
 // Depth rather than transmittance is interpolated: T = exp(-σ_t depth) is then exact for any
 // extinction and channel, and exponential falloff between nodes is followed exactly.
 // Immutable once built, so one instance serves every tile, thread and frame of its scene, and
@@ -32,8 +32,8 @@ struct Scene;
 struct LightCacheSettings {
     bool enabled = true;
     int resolution = 256;            // most shadow-cache nodes along the density's longest axis
-    int environmentResolution = 32;  // most environment-cache nodes along the longest axis
-    int environmentSamples = 64;     // directions per environment-cache node
+    int environmentResolution = 64;  // most environment-cache nodes along the longest axis
+    int environmentSamples = 32;     // directions of the environment cache (each swept once)
     bool operator==(const LightCacheSettings& o) const {
         return enabled == o.enabled && resolution == o.resolution &&
                environmentResolution == o.environmentResolution && environmentSamples == o.environmentSamples;

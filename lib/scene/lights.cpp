@@ -49,8 +49,18 @@ EnvironmentLight::EnvironmentLight(int width, int height, std::vector<float> rgb
       toMap_(rotation.transposed()), samples_(samples) {
     if (width_ <= 0) {  // constant radiance: uniform sphere sampling
         black_ = scale_.isBlack();
+        integral_ = scale_ * float(4 * kPi);
         return;
     }
+    double sum[3] = {0, 0, 0};
+    for (int row = 0; row < height_; ++row) {
+        const double solidAngle = 2 * kPi / width_ * (std::cos(kPi * row / height_) - std::cos(kPi * (row + 1) / height_));
+        for (int col = 0; col < width_; ++col) {
+            const Rgb value = texel(col, row) * scale_;
+            for (int c = 0; c < 3; ++c) sum[c] += double(value[c]) * solidAngle;
+        }
+    }
+    integral_ = Rgb(float(sum[0]), float(sum[1]), float(sum[2]));
     // Texel weight: luminance x sin(theta) at the texel centre (never 0/0: centres avoid poles).
     texelProbability_.assign(size_t(width_) * height_, 0.0);
     double total = 0;

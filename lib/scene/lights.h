@@ -76,6 +76,8 @@ public:
     // Radiance arriving from world direction `towards` (unit), and the pdf of sampling it.
     Rgb radiance(Vec3 towards) const;
     double pdf(Vec3 towards) const;
+    // ∫ L(ω) dω over the sphere, exactly (the map's texels are constant over their solid angles).
+    const Rgb& integral() const { return integral_; }
 
 private:
     Rgb texel(int column, int row) const;
@@ -87,6 +89,7 @@ private:
     Mat3 toWorld_, toMap_;
     int samples_;
     bool black_ = false;
+    Rgb integral_;
     // Piecewise-constant 2D distribution: row marginal CDF and per-row conditional CDFs.
     std::vector<double> rowCdf_, columnCdf_;  // (height+1), height*(width+1)
     std::vector<double> texelProbability_;    // width*height, sums to 1

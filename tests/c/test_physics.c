@@ -410,6 +410,44 @@ static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
     lg_volume_release(slab);
 }
 
+/* A sheet eight voxels thin and 16 times as wide under a constant sky, seen from above: thin
+ * smoke, where the sky's light falls steeply across a few voxels. A lattice coarser than the
+ * sheet reads it by interpolating towards the unshadowed sky outside (the 32-node cache of
+ * 0.5.0 measured +3.8% here, 64 nodes swept +0.6%); the cache must stay within 1% of exact
+ * shadow rays. */
+static void environment_cache_resolves_a_thin_sheet(void** state) {
+    (void)state;
+    const double h = 1.0 / 16;
+    const int n = 128;
+    const double origin[3] = {-(n - 1) * h / 2, -(n - 1) * h / 2, 0.5 * h};
+    lg_volume* sheet = test_box(ctx, n, n, 8, h, origin, 1.0f);
+    lg_camera* camera = make_top_camera();
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    lg_scene* scene;
+    double values[2];
+    int mode;
+    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
+    LG_CHECK(lg_params_set_int(p, "samples", 16));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    lg_params_destroy(p);
+    scene = make_scene(sheet, sky, 0.5, 1.5, 1); /* tau 1 across the sheet */
+    for (mode = 0; mode < 2; ++mode) {
+        lg_params* params = test_params();
+        LG_CHECK(lg_params_set_int(params, "samples", 16));
+        LG_CHECK(lg_params_set_float(params, "shadow_step", 0.5));
+        set_mode(params, mode);
+        render_centre(scene, camera, params, &values[mode], NULL);
+        lg_params_destroy(params);
+    }
+    print_message("thin sheet under the sky: cached %.5f, exact %.5f\n", values[0], values[1]);
+    assert_close(values[0], values[1], 0.01, "cached against exact");
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_camera_release(camera);
+    lg_volume_release(sheet);
+}
+
 /* Scattering colour acts per channel; a zero channel of scattering scatters nothing. */
 static void channels_are_independent(void** state) {
     (void)state;
@@ -446,6 +484,7 @@ int main(void) {
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
         cmocka_unit_test(environment_light_without_shadows),
         cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),
+        cmocka_unit_test(environment_cache_resolves_a_thin_sheet),
         cmocka_unit_test(channels_are_independent),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);

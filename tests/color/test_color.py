@@ -108,10 +108,12 @@ def test_srgb_png_map_renders_as_its_linear_exr_twin(tmp_path, config):
     from_exr, _ = frame(ctx, env={"map": str(exr), "intensity": 1.0, "samples": 4, **twin_space})
     scale = from_exr["beauty"][..., :3].max()
     assert np.abs(from_png["beauty"] - from_exr["beauty"]).max() <= 2e-4 * scale
-    # Read as linear (what happened before colour management) it would be far brighter.
+    # Read as linear (what happened before colour management) it would be far brighter: the sky's
+    # light about doubles, the frame (the sun's share the same in both) by 1.185 with exact,
+    # converged shadow rays (1.18-1.19 cached).
     as_linear, _ = frame(ctx, env={"map": str(png), "intensity": 1.0, "samples": 4,
                                    "map_color_space": ctx.working_space if config == "built-in" else "ACEScg"})
-    assert as_linear["beauty"][..., :3].mean() > 1.2 * from_exr["beauty"][..., :3].mean()
+    assert as_linear["beauty"][..., :3].mean() > 1.12 * from_exr["beauty"][..., :3].mean()
 
 
 def reference_display(beauty, display, view, look="", exposure=0.0):
