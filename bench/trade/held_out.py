@@ -67,6 +67,14 @@ def cloud_point(ctx):
     return scene, lg.Camera(position=(-1.0, 0.4, 4.4), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
 
 
+def cloud7_tinted(ctx):
+    """cloud7 with a chromatic medium: σ_s (12, 9, 6), σ_a (1, 1.5, 2.5) — extinction and albedo
+    differ per channel (13 / 10.5 / 8.5; 0.92 / 0.86 / 0.71)."""
+    scene, camera = cloud7(ctx)
+    return lg.Scene(scene.volume, scene.lights, context=ctx,
+                    **{**scene.shading, "scattering": (12.0, 9.0, 6.0), "absorption": (1.0, 1.5, 2.5)}), camera
+
+
 def plume_sky(ctx):
     """The plume under a constant sky alone (no sun), σ_s 10, σ_a 1: light from every direction."""
     volume = lg.Volume.open(scenes.DATA / "plume_f050.vdb", context=ctx)
@@ -128,6 +136,7 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("thick999", size(320, 180), lambda ctx: scenes.thick(ctx, 0.999), 256, True),
         Case("cloud_point", size(320, 180), cloud_point, 1024, True),
         Case("plume_sky", size(216, 288), plume_sky, 512, True),
+        Case("cloud7_tinted", size(320, 180), cloud7_tinted, 1024, True),
         # Anisotropic scattering (not in the default run: --scenes cloud_g85 cloud_back cloud_back_g85).
         Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
         Case("cloud_back", size(320, 180), cloud_back, 1024, True),

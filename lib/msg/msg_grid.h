@@ -74,6 +74,10 @@ public:
           denseDensity_(order == LookupOrder::Any ? msg.scene().volume->grids().denseDensity() : nullptr),
           densityTree_(msg.scene().volume->grids().density->constTree()), densityMap_(*msg.scene().volume->grids().density),
           response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {
+        if (!response_.empty()) {
+            responseBelow_ = std::exp(response_.logDensity.front());
+            responseAbove_ = std::exp(response_.logDensity.back());
+        }
         const Phase& phase = msg.scene().shading.phase;
         if (msg.grid().flux && !phase.isotropic()) {
             flux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().flux);
@@ -95,7 +99,7 @@ public:
     Rgb fluence(Rgb raw, float rho) const {
         const Shading& s = msg_.scene().shading;
         const float mask = densityMask(rho, s.scatterMaskPower, maskFloor_, s.scatterMaskDensity);
-        return raw * (mask * response_(rho));
+        return raw * (mask * response(rho));
     }
 
     // The in-scattering source radiance: what lg_render_tile weights by T (1 - e^{-σ_t Δ}),
@@ -164,6 +168,13 @@ public:
 
 private:
     static Vec3 toVec3(const openvdb::Vec3d& v) { return Vec3(v.x(), v.y(), v.z()); }
+    // The density response, without its logarithm beyond the knots, where it is constant.
+    float response(float rho) const {
+        if (response_.empty()) return 1.0f;
+        if (rho <= responseBelow_) return response_.factor.front();
+        if (rho >= responseAbove_) return response_.factor.back();
+        return response_(rho);
+    }
     // RADIANCE or EMISSION from the raw value and the raw density at the point.
     Rgb fromDensity(Rgb m, float rawDensity, MsgQuantity quantity) const {
         const Shading& s = msg_.scene().shading;
@@ -183,6 +194,7 @@ private:
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
     float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup
+    float responseBelow_ = 0, responseAbove_ = 0;  // the response's first and last knots, as densities
     std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups
     Phase phase_;  // the scene's, with the flux grid
 };

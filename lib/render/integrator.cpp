@@ -23,6 +23,13 @@ struct LightEntry {
     const LightCache* cache;  // null: shadow rays are marched
 };
 
+// 1 − e^{−τ} given e^{−τ}: by its series where the subtraction would lose digits, which is
+// nearly every step of thin smoke (an expm1 per step cost 5% of the demo's render).
+inline float opacity(float tau, float transmittance) {
+    if (tau < 1.0f / 32) return tau * (1 - tau * (0.5f - tau * (1.0f / 6)));  // relative error < τ³/24
+    return 1 - transmittance;
+}
+
 }  // namespace
 
 struct Integrator::State {
@@ -198,12 +205,12 @@ struct Integrator::State {
             if (greyExtinction) {
                 const float tau = sigmaT.r * rho * float(h);
                 stepT = Rgb(std::exp(-tau));
-                weight = Rgb(-std::expm1(-tau));
+                weight = Rgb(opacity(tau, stepT.r));
             } else {
                 for (int c = 0; c < 3; ++c) {
                     const float tau = sigmaT[c] * rho * float(h);
                     stepT[c] = std::exp(-tau);
-                    weight[c] = -std::expm1(-tau);
+                    weight[c] = opacity(tau, stepT[c]);
                 }
             }
             const Vec3 world = eye + dir * t;
@@ -254,13 +261,21 @@ struct Integrator::State {
         // the ray's jittered fraction of it: an unbiased estimate of ∫ρ on every step.
         const float sigmaMax = sigmaT.maxComponent();
         const double opticalStep = settings.primaryOpticalStep;
+        // Consecutive steps mostly read the same brick bound: its step is kept, not divided again.
+        float lastBound = -1;
+        double lastStep = primaryStepMax;
         while (primarySpans.next(t0, t1)) {
             for (double s = t0; s < t1;) {
                 const float bound = shading.primaryDensity(majorant->at(indexOrigin + indexPerWorld * s));
-                double h = primaryStepMax;
-                if (bound > 0) h = std::clamp(opticalStep / (double(sigmaMax) * bound), primaryStep, primaryStepMax);
-                else if (needs.emission) h = primaryStep;  // emission without density: keep its detail
-                const double end = std::min(s + h, t1);
+                if (bound != lastBound) {
+                    lastBound = bound;
+                    lastStep = primaryStepMax;
+                    if (bound > 0)
+                        lastStep = std::clamp(opticalStep / (double(sigmaMax) * bound), primaryStep, primaryStepMax);
+                    else if (needs.emission)
+                        lastStep = primaryStep;  // emission without density: keep its detail
+                }
+                const double end = std::min(s + lastStep, t1);
                 if (!(end > s)) break;  // what is left of the span is below the precision of s
                 if (!stepAt(s + jitter * (end - s), end - s)) {
                     out.transmittance = T;
