@@ -17,8 +17,9 @@ namespace {
 struct LightEntry {
     const Light* light;
     int samples;
-    bool fixedDirection;  // distant light: same direction everywhere
+    bool fixedDirection;  // distant light: same direction and irradiance everywhere
     Vec3 toLight;
+    Rgb irradiance;  // fixedDirection: the light's value
     openvdb::Vec3d indexPerWorld;
     const LightCache* cache;  // null: shadow rays are marched
 };
@@ -85,13 +86,15 @@ struct Integrator::State {
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
-                LightEntry e{light.get(), light->samples(), false, {}, {}, caches ? caches->of(l) : nullptr};
+                LightEntry e{light.get(), light->samples(), false, {}, {}, {}, caches ? caches->of(l) : nullptr};
                 // The environment cache holds ∫ L T dω without direction: an anisotropic phase
                 // needs the sky's samples themselves (importance-sampled and marched, unbiased).
                 if (anisotropic && e.cache && e.cache->kind == LightCache::Kind::Environment) e.cache = nullptr;
                 if (dynamic_cast<const DistantLight*>(light.get())) {
                     e.fixedDirection = true;
-                    e.toLight = light->sample({0, 0, 0}, 0, 0).toLight;
+                    const LightSample ls = light->sample({0, 0, 0}, 0, 0);
+                    e.toLight = ls.toLight;
+                    e.irradiance = ls.value;
                     e.indexPerWorld = map.direction(e.toLight);
                 }
                 lights.push_back(e);
@@ -152,8 +155,10 @@ struct Integrator::State {
 
     // One light's term from its cache (LightCache::incidentAt).
     Rgb cachedLight(const LightEntry& e, Vec3 world, const openvdb::Vec3d& index) const {
-        if (!castShadows && e.cache->kind == LightCache::Kind::Depth) return e.light->sample(world, 0, 0).value;
+        const bool depth = e.cache->kind == LightCache::Kind::Depth;
+        if (!castShadows && depth) return e.fixedDirection ? e.irradiance : e.light->sample(world, 0, 0).value;
         const double at[3] = {index.x(), index.y(), index.z()};
+        if (depth && e.fixedDirection) return e.irradiance * e.cache->transmittanceAt(at, shading.extinction);
         return e.cache->incidentAt(*e.light, world, at, shading.extinction);
     }
 

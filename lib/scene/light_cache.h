@@ -51,10 +51,13 @@ struct LightCache {
     // own value at the point (exact, with its falloff) times e^{-σ_t depth}.
     Rgb incidentAt(const Light& light, const Vec3& world, const double index[3], const Rgb& extinction) const {
         if (kind == Kind::Environment) return incident.sample(index[0], index[1], index[2]);
-        const Rgb value = light.sample(world, 0, 0).value;
+        return light.sample(world, 0, 0).value * transmittanceAt(index, extinction);
+    }
+    // Kind::Depth: the transmittance e^{-σ_t depth} towards the light at `index`.
+    Rgb transmittanceAt(const double index[3], const Rgb& extinction) const {
         const float d = depth.sample(index[0], index[1], index[2]);
-        if (extinction.r == extinction.g && extinction.r == extinction.b) return value * std::exp(-extinction.r * d);
-        return value * Rgb(std::exp(-extinction.r * d), std::exp(-extinction.g * d), std::exp(-extinction.b * d));
+        if (extinction.r == extinction.g && extinction.r == extinction.b) return Rgb(std::exp(-extinction.r * d));
+        return Rgb(std::exp(-extinction.r * d), std::exp(-extinction.g * d), std::exp(-extinction.b * d));
     }
 };
 
