@@ -232,19 +232,23 @@ public:
         const int dims[3] = {incident.dim(0), incident.dim(1), incident.dim(2)};
         const double lo[3] = {incident.lo(0), incident.lo(1), incident.lo(2)};
         Lattice<float> depth(lo, incident.spacing(), dims);
-        std::vector<Rgb>& sum = incident.values();
-        std::fill(sum.begin(), sum.end(), Rgb());
+        std::vector<Rgb>& sum = incident.values();  // zero as constructed
         std::vector<uint32_t> summed;  // the nodes near the density
         for (size_t n = 0; n < near.size(); ++n)
             if (near[n]) summed.push_back(uint32_t(n));
         const bool grey = sigmaT.r == sigmaT.g && sigmaT.r == sigmaT.b;
+        // The directions through a 2D Fibonacci lattice (a distant light: any point will do).
+        const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+        std::vector<LightSample> directions;
         Rgb unshadowed;
-        for (int s = 0; s < count; ++s) unshadowed += sampleOf(light, s, count).value;
+        for (int s = 0; s < count; ++s) {
+            directions.push_back(light.sample({0, 0, 0}, float((s + 0.5) / count), float(std::fmod(s * golden, 1.0))));
+            unshadowed += directions.back().value;
+        }
         Rgb weight;
         for (int c = 0; c < 3; ++c) weight[c] = unshadowed[c] > 0 ? light.integral()[c] / unshadowed[c] : 0.0f;
-        for (int s = 0; s < count; ++s) {
+        for (const LightSample& ls : directions) {
             if (progress_.cancelled()) return;
-            const LightSample ls = sampleOf(light, s, count);
             if (!ls.value.isBlack()) {
                 sweepDistant(depth, ls.toLight, nearCounts, kEnvironmentStep, false);
                 const Rgb value = ls.value * weight;
@@ -267,12 +271,6 @@ public:
     }
 
 private:
-    // Direction s of `count` through a 2D Fibonacci lattice (a distant light: any point).
-    static LightSample sampleOf(const EnvironmentLight& light, int s, int count) {
-        const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
-        return light.sample({0, 0, 0}, float((s + 0.5) / count), float(std::fmod(s * golden, 1.0)));
-    }
-
     // Whether the segment p + d t, t in [0, length] (index space), has a node near the density
     // within one node of the lattice cells it crosses.
     static bool meetsDensity(const Lattice<float>& depth, const double p[3], const openvdb::Vec3d& d, double length,

@@ -374,39 +374,48 @@ static void environment_light_without_shadows(void** state) {
     lg_volume_release(slab);
 }
 
-/* A constant sky over the shadowed slab seen from above: single scattering through the
- * environment cache against exact shadow rays with many samples (no closed form: the slab is
- * finite), and both against the unshadowed value they must stay below. */
-static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
-    (void)state;
-    lg_volume* slab = make_slab(1, 1);
+/* Single scattering at the centre of `volume` under a constant sky (radiance 0.8, 16 samples),
+ * seen from above: values[0] through the environment cache, values[1] by exact shadow rays of
+ * `shadow_step` voxels and fixed camera steps of at most `exact_step_max`. */
+static void sky_cached_and_exact(lg_volume* volume, double absorption, double scattering, double shadow_step,
+                                 double exact_step_max, double values[2]) {
     lg_camera* camera = make_top_camera();
     lg_params* p = test_params();
     lg_light* sky = NULL;
     lg_scene* scene;
-    double values[2];
     int mode;
     LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
     LG_CHECK(lg_params_set_int(p, "samples", 16));
     LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
     lg_params_destroy(p);
-    scene = make_scene(slab, sky, 0.5, 0.5, 1);
+    scene = make_scene(volume, sky, absorption, scattering, 1);
     for (mode = 0; mode < 2; ++mode) {
-        lg_params* params = test_params(); /* 1-voxel steps: the exact path's 64 sky rays per step are costly */
+        lg_params* params = test_params();
         LG_CHECK(lg_params_set_int(params, "samples", 16));
-        LG_CHECK(lg_params_set_float(params, "shadow_step", 1));
+        LG_CHECK(lg_params_set_float(params, "shadow_step", shadow_step));
         set_mode(params, mode);
-        LG_CHECK(lg_params_set_float(params, "primary_step_max", mode == 0 ? 7.0 : 1.0));
+        LG_CHECK(lg_params_set_float(params, "primary_step_max", mode == 0 ? 7.0 : exact_step_max));
         render_centre(scene, camera, params, &values[mode], NULL);
         lg_params_destroy(params);
     }
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_camera_release(camera);
+}
+
+/* A constant sky over the shadowed slab seen from above: single scattering through the
+ * environment cache against exact shadow rays with many samples (no closed form: the slab is
+ * finite), and both against the unshadowed value they must stay below. */
+static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
+    lg_volume* slab = make_slab(1, 1);
+    double values[2];
+    (void)state;
+    /* 1-voxel steps: the exact path's sky rays at every step are costly */
+    sky_cached_and_exact(slab, 0.5, 0.5, 1.0, 1.0, values);
     print_message("shadowed sky: cached %.5f, exact %.5f (unshadowed %.5f)\n", values[0], values[1],
                   0.5 * (1 - exp(-1.0)) * 0.8);
     assert_true(values[1] < 0.8 * 0.5 * (1 - exp(-1.0)));
     assert_close(values[0], values[1], 0.01, "cached against exact");
-    lg_scene_release(scene);
-    lg_light_release(sky);
-    lg_camera_release(camera);
     lg_volume_release(slab);
 }
 
@@ -416,35 +425,15 @@ static void shadowed_environment_cache_matches_exact_shadow_rays(void** state) {
  * 0.5.0 measured +3.8% here, 64 nodes swept +0.6%); the cache must stay within 1% of exact
  * shadow rays. */
 static void environment_cache_resolves_a_thin_sheet(void** state) {
-    (void)state;
     const double h = 1.0 / 16;
     const int n = 128;
     const double origin[3] = {-(n - 1) * h / 2, -(n - 1) * h / 2, 0.5 * h};
     lg_volume* sheet = test_box(ctx, n, n, 8, h, origin, 1.0f);
-    lg_camera* camera = make_top_camera();
-    lg_params* p = test_params();
-    lg_light* sky = NULL;
-    lg_scene* scene;
     double values[2];
-    int mode;
-    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
-    LG_CHECK(lg_params_set_int(p, "samples", 16));
-    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
-    lg_params_destroy(p);
-    scene = make_scene(sheet, sky, 0.5, 1.5, 1); /* tau 1 across the sheet */
-    for (mode = 0; mode < 2; ++mode) {
-        lg_params* params = test_params();
-        LG_CHECK(lg_params_set_int(params, "samples", 16));
-        LG_CHECK(lg_params_set_float(params, "shadow_step", 0.5));
-        set_mode(params, mode);
-        render_centre(scene, camera, params, &values[mode], NULL);
-        lg_params_destroy(params);
-    }
+    (void)state;
+    sky_cached_and_exact(sheet, 0.5, 1.5, 0.5, 0.25, values); /* tau 1 across the sheet */
     print_message("thin sheet under the sky: cached %.5f, exact %.5f\n", values[0], values[1]);
     assert_close(values[0], values[1], 0.01, "cached against exact");
-    lg_scene_release(scene);
-    lg_light_release(sky);
-    lg_camera_release(camera);
     lg_volume_release(sheet);
 }
 
