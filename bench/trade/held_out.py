@@ -83,6 +83,44 @@ def plume_sky(ctx):
     return scene, lg.Camera(position=(1.0, -3.3, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
 
 
+def plume_thin(ctx):
+    """The plume made thin: σ_s 2.5, σ_a 0.5 (a quarter of plume_sun's optical depth), another sun and
+    a sky: multiple scattering a small share of the light."""
+    volume = lg.Volume.open(scenes.DATA / "plume_f050.vdb", context=ctx)
+    lights = [lg.DistantLight(direction=(-0.4, 0.6, -0.7), intensity=6.0, context=ctx),
+              lg.EnvironmentLight(color=(0.3, 0.4, 0.55), intensity=0.3, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(2.5,) * 3, absorption=(0.5,) * 3, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.3, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def cloud_dark(ctx):
+    """A fourth procedural cloud (seed 13) on a coarse 64³ grid, albedo 0.5 (σ_s 6, σ_a 6), lit from
+    below the camera's side: a dark, grainy medium where light dies within a few bounces."""
+    volume = lg.Volume.procedural("cloud", resolution=64, seed=13, context=ctx)
+    lights = [lg.DistantLight(direction=(0.2, 0.9, 0.4), intensity=8.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(6.0,) * 3, absorption=(6.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(3.6, 1.2, -2.4), look_at=(0.0, 0.0, 0.0), fov=40, context=ctx)
+
+
+def fire_two_lights(ctx):
+    """The fire's smoke (σ_s 12, σ_a 2) under a sun and a point light beside it at once."""
+    volume = lg.Volume.open(scenes.DATA / "fire_f040.vdb", emission_grid="flame", context=ctx)
+    lights = [lg.DistantLight(direction=(0.3, -0.8, -0.5), intensity=3.0, context=ctx),
+              lg.PointLight(position=(2.6, 0.3, 1.6), color=(1.0, 0.7, 0.4), intensity=10.0, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(12.0,) * 3, absorption=(2.0,) * 3, emission_scale=0.0, context=ctx)
+    return scene, lg.Camera(position=(1.0, -3.6, 1.5), look_at=(1.0, 1.0, 1.4), up=(0, 0, 1), fov=45, context=ctx)
+
+
+def cloud_close(ctx):
+    """A fifth procedural cloud (seed 5), σ_s 12, σ_a 1, seen from just outside its surface with a
+    wide lens (70°): the cloud fills the frame, its near side large in it."""
+    volume = lg.Volume.procedural("cloud", resolution=128, seed=5, context=ctx)
+    lights = [lg.DistantLight(direction=(-0.5, -0.7, -0.5), intensity=5.0, context=ctx),
+              lg.EnvironmentLight(color=(0.35, 0.5, 0.8), intensity=0.3, samples=2, context=ctx)]
+    scene = lg.Scene(volume, lights, scattering=(12.0,) * 3, absorption=(1.0,) * 3, context=ctx)
+    return scene, lg.Camera(position=(0.4, 0.3, 1.15), look_at=(0.0, 0.0, 0.0), fov=70, context=ctx)
+
+
 def cloud_back(ctx, anisotropy: float = 0.0):
     """The study's cloud (volume, density, sky, camera) with its sun moved behind it, travelling
     towards the camera 30° off the view axis: where a forward-scattering phase shows the lining."""
@@ -111,6 +149,14 @@ def plume_sun_two_lobe(ctx):
     return lg.Scene(scene.volume, scene.lights, context=ctx, **shading), camera
 
 
+def with_phase(build, anisotropy: float):
+    """A scene of `build` with a Henyey-Greenstein phase of asymmetry `anisotropy`."""
+    def anisotropic(ctx):
+        scene, camera = build(ctx)
+        return lg.Scene(scene.volume, scene.lights, context=ctx, **{**scene.shading, "anisotropy": anisotropy}), camera
+    return anisotropic
+
+
 @dataclass
 class Case:
     name: str
@@ -137,12 +183,21 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("cloud_point", size(320, 180), cloud_point, 1024, True),
         Case("plume_sky", size(216, 288), plume_sky, 512, True),
         Case("cloud7_tinted", size(320, 180), cloud7_tinted, 1024, True),
+        Case("plume_thin", size(216, 288), plume_thin, 512, True),
+        Case("cloud_dark", size(320, 180), cloud_dark, 1024, True),
+        Case("fire_two_lights", size(216, 288), fire_two_lights, 512, True),
+        Case("cloud_close", size(320, 180), cloud_close, 1024, True),
         # Anisotropic scattering (not in the default run: --scenes cloud_g85 cloud_back cloud_back_g85).
         Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
         Case("cloud_back", size(320, 180), cloud_back, 1024, True),
         Case("cloud_back_g85", size(320, 180), lambda ctx: cloud_back(ctx, 0.85), 1024, True),
         Case("cloud7_g6", size(320, 180), cloud7_g6, 1024, True),
         Case("plume_sun_2lobe", size(216, 288), plume_sun_two_lobe, 512, True),
+        # Anisotropic scenes never used to choose anything (added 2026-12-18 with the split lookup).
+        Case("cloud_point_g9", size(320, 180), with_phase(cloud_point, 0.9), 1024, True),
+        Case("plume_sky_g8", size(216, 288), with_phase(plume_sky, 0.8), 512, True),
+        Case("fire_two_lights_g7", size(216, 288), with_phase(fire_two_lights, 0.7), 512, True),
+        Case("cloud_close_g85", size(320, 180), with_phase(cloud_close, 0.85), 1024, True),
     ]}
 
 

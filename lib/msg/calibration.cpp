@@ -2,6 +2,7 @@
 // scene/medium_walk.h's: unbiased estimates of the multiply scattered fluence at the probe.
 #include "msg/calibration.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -112,12 +113,16 @@ public:
 
     // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette),
     // and in `flux` that of its net flux, luminance only: the fluence arrives travelling against
-    // the walk's first direction ω, so the flux estimate is −ω times its luminance.
-    Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux) {
+    // the walk's first direction ω, so the flux estimate is −ω times its luminance. `low` and
+    // `lowFlux` receive the same two of the light scattered at most MediumWalk::kLowOrders times.
+    Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux, float& low, Vec3& lowFlux) {
         Vec3 first;
+        Rgb lowOrders;
         const Rgb phi = walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float, const Vec3&) { return Rgb(); },
-                                      nullptr, &first);
+                                      nullptr, &first, &lowOrders);
         flux = first * -double(phi.luminance());
+        low = lowOrders.luminance();
+        lowFlux = first * -double(low);
         return phi;
     }
 
@@ -343,11 +348,12 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     const float densityMax = maxActiveValue(density);
     const BoundingSphere bounds(density);
     const size_t count = static_cast<size_t>(n);
-    context.checkMemory(double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + 1),
+    context.checkMemory(double(count) * (3 * sizeof(Vec3) + 3 * sizeof(Rgb) + sizeof(float) + 1),
                         "the bake's " + std::to_string(n) + " probes");
     std::vector<Vec3> positions(count);
     std::vector<Rgb> first(count), second(count), direct(count);
-    std::vector<Vec3> flux(count);
+    std::vector<Vec3> flux(count), lowFlux(count);
+    std::vector<float> lowFluence(count);
     const bool directional = !lights.shading.phase.isotropic();
     std::vector<char> found(count, 0);
     Progress progress(context, "calibrate", uint64_t(n));
@@ -360,10 +366,13 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
                 if (!tracer.drawPosition(rng, positions[size_t(p)])) continue;
                 found[size_t(p)] = 1;
                 RandomStream a = rng.split(1), b = rng.split(2), d = rng.split(3);
-                Vec3 fluxA, fluxB;
-                first[size_t(p)] = tracer.walk(positions[size_t(p)], a, fluxA);
-                second[size_t(p)] = tracer.walk(positions[size_t(p)], b, fluxB);
+                Vec3 fluxA, fluxB, lowFluxA, lowFluxB;
+                float lowA, lowB;
+                first[size_t(p)] = tracer.walk(positions[size_t(p)], a, fluxA, lowA, lowFluxA);
+                second[size_t(p)] = tracer.walk(positions[size_t(p)], b, fluxB, lowB, lowFluxB);
                 flux[size_t(p)] = (fluxA + fluxB) * 0.5;
+                lowFlux[size_t(p)] = (lowFluxA + lowFluxB) * 0.5;
+                lowFluence[size_t(p)] = 0.5f * (lowA + lowB);
                 direct[size_t(p)] = tracer.directFluence(positions[size_t(p)], d);
             }
         });
@@ -375,7 +384,10 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
         out.first.push_back(first[p]);
         out.second.push_back(second[p]);
         out.direct.push_back(direct[p]);
-        if (directional) out.flux.push_back(flux[p]);
+        if (!directional) continue;
+        out.flux.push_back(flux[p]);
+        out.lowFlux.push_back(lowFlux[p]);
+        out.lowFluence.push_back(lowFluence[p]);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -528,14 +540,12 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 
     // The correction's and the directional term's kernel sums at the voxels' centres.
-    const bool directional = probes.flux.size() == n;
+    const bool directional = probes.flux.size() == n && probes.lowFlux.size() == n;
     const double priorFluence = settings.priorProbes * sumFluence / double(n);
     // The flux is smoothed over kFluxKernelScale times the correction's radius (its probes' flux
     // estimates are noisier than their fluence), with the prior scaled to the larger kernel.
     const double priorFlux = priorFluence * kFluxKernelScale * kFluxKernelScale * kFluxKernelScale;
     std::vector<Rgb> underFluence(centres.size()), underGraph(centres.size());
-    std::vector<float> underLuminance(centres.size());
-    std::vector<Vec3> underFlux(centres.size());
     {  // the lattice of the probes' sums again, cleared
         KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
         gatherSums(context, lattice, centres, [&](size_t q) { return fluence[q]; },
@@ -543,34 +553,67 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         gatherSums(context, lattice, centres, [&](size_t q) { return graph[q]; },
                    [&](size_t v, const Rgb& sum) { underGraph[v] = sum; }, &probes.positions);
     }
+    // The directional term's sums (luminance): the fluence and flux of all the light, and of the
+    // light of low orders.
+    struct FluxSums {
+        float fluence = 0, lowFluence = 0;
+        Vec3 flux, lowFlux;
+    };
+    std::vector<FluxSums> underFlux(directional ? centres.size() : 0);
     if (directional) {
         const double fluxRadius = radius * kFluxKernelScale;
-        KernelLattice lattice(lo, hi, fluxRadius, twoSigma2 * kFluxKernelScale * kFluxKernelScale, 4,
+        KernelLattice lattice(lo, hi, fluxRadius, twoSigma2 * kFluxKernelScale * kFluxKernelScale, 8,
                               kMaxLatticeNodes);
         for (size_t q = 0; q < n; ++q) {
-            const Vec3& f = probes.flux[q];
-            const float v[4] = {fluence[q].luminance(), float(f.x), float(f.y), float(f.z)};
+            const Vec3 &f = probes.flux[q], &l = probes.lowFlux[q];
+            const float v[8] = {fluence[q].luminance(), float(f.x), float(f.y), float(f.z),
+                                probes.lowFluence[q], float(l.x), float(l.y), float(l.z)};
             lattice.splat(probes.positions[q], v);
         }
         lattice.blur(context);
         forEachProbe(context, centres.size(), [&](size_t v) {
-            float sum[4];
+            float sum[8];
             lattice.gather(centres[v], sum);
-            underLuminance[v] = sum[0];
-            underFlux[v] = Vec3(sum[1], sum[2], sum[3]);
+            underFlux[v] = {sum[0], sum[4], Vec3(sum[1], sum[2], sum[3]), Vec3(sum[5], sum[6], sum[7])};
         });
     }
+    // The low orders' share of the fluence over all probes, which the local shares shrink to.
+    double sumLow = 0;
+    for (size_t q = 0; directional && q < n; ++q) sumLow += probes.lowFluence[q];
+    const double globalLowShare = directional && sumFluence > 0 ? std::clamp(sumLow / sumFluence, 0.0, 1.0) : 0;
 
     // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
-    // the directional term's grid on the same voxels: the net flux over the fluence, shrunk
-    // towards no direction by priorProbes probes' worth of the mean fluence where few probes are near.
+    // the directional term's grids on the same voxels (MsgGrid::flux, lowFlux, lowShare): the low
+    // orders' share of the fluence, and the net flux over the fluence of the low and of the higher
+    // orders, each shrunk (the share to the global share, the fluxes to no direction) by
+    // priorProbes probes' worth of the mean fluence where few probes are near.
     if (directional) {
         grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
-        grid.flux->setTransform(grid.grid->transform().copy());
+        grid.lowFlux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+        grid.lowShare = openvdb::FloatGrid::create(0.0f);
+        for (openvdb::GridBase* g : {static_cast<openvdb::GridBase*>(grid.flux.get()),
+                                     static_cast<openvdb::GridBase*>(grid.lowFlux.get()),
+                                     static_cast<openvdb::GridBase*>(grid.lowShare.get())})
+            g->setTransform(grid.grid->transform().copy());
         grid.flux->tree().topologyUnion(grid.grid->tree());
+        grid.lowFlux->tree().topologyUnion(grid.grid->tree());
+        grid.lowShare->tree().topologyUnion(grid.grid->tree());
     }
+    // F / φ with |F| <= φ.
+    const auto ratio = [](const Vec3& flux, double fluence) {
+        Vec3 r = fluence > 0 ? flux / fluence : Vec3();
+        const double magnitude = length(r);
+        if (magnitude > 1) r = r / magnitude;
+        return openvdb::Vec3s(float(r.x), float(r.y), float(r.z));
+    };
     {
-        auto fluxValues = directional ? std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.flux->getAccessor()) : nullptr;
+        std::unique_ptr<openvdb::Vec3SGrid::Accessor> fluxValues, lowFluxValues;
+        std::unique_ptr<openvdb::FloatGrid::Accessor> shareValues;
+        if (directional) {
+            fluxValues = std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.flux->getAccessor());
+            lowFluxValues = std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.lowFlux->getAccessor());
+            shareValues = std::make_unique<openvdb::FloatGrid::Accessor>(grid.lowShare->getAccessor());
+        }
         size_t index = 0;  // the voxels in the order `centres` holds them
         for (auto v = grid.grid->beginValueOn(); v; ++v) {
             if (!v.isVoxelValue()) continue;
@@ -578,12 +621,14 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             const Rgb k = shrink(underFluence[i], underGraph[i]);
             const openvdb::Vec3s m = *v;
             v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
-            if (!fluxValues) continue;
-            const double luminance = priorFlux + double(underLuminance[i]);
-            Vec3 r = luminance > 0 ? underFlux[i] / luminance : Vec3();
-            const double magnitude = length(r);
-            if (magnitude > 1) r = r / magnitude;  // |F| <= φ
-            fluxValues->setValueOnly(v.getCoord(), openvdb::Vec3s(float(r.x), float(r.y), float(r.z)));
+            if (!directional) continue;
+            const FluxSums& u = underFlux[i];
+            const double lowFluence = priorFlux * globalLowShare + double(u.lowFluence);
+            const double highFluence = priorFlux * (1 - globalLowShare) + double(u.fluence - u.lowFluence);
+            const double share = lowFluence + highFluence > 0 ? lowFluence / (lowFluence + highFluence) : globalLowShare;
+            shareValues->setValueOnly(v.getCoord(), float(std::clamp(share, 0.0, 1.0)));
+            lowFluxValues->setValueOnly(v.getCoord(), ratio(u.lowFlux, lowFluence));
+            fluxValues->setValueOnly(v.getCoord(), ratio(u.flux - u.lowFlux, highFluence));
         }
     }
     report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -20,13 +20,17 @@ namespace lg {
 
 struct MsgGrid {
     openvdb::Vec3SGrid::Ptr grid;  // uniform voxels of size h_MS, no translation; background 0
-    // With an anisotropic phase (else null): the multiply scattered light's net flux over its
-    // fluence, F/φ (|F/φ| <= 1, world axes; F = ∫ L ω dω), fitted by the probes on the same
-    // voxels; MsgSampler::directional turns it into the lookup's dependence on the view. Measured
-    // against two alternatives on the four anisotropic scenes of bench/trade/held_out.py
-    // (docs/trade.md): the first-order expansion 1 + 3 ḡ ω·F/φ (clamped at 0) and a second order
-    // from the light's traceless second moment were both worse in error on three of four.
-    openvdb::Vec3SGrid::Ptr flux;
+    // With an anisotropic phase (else null), fitted by the probes on the same voxels, what
+    // MsgSampler::directional turns into the lookup's dependence on the view: the light arriving
+    // after at most MediumWalk::kLowOrders scatterings, as a share of the multiply scattered
+    // fluence (lowShare, in [0, 1]) and as its net flux over its fluence (lowFlux, F/φ: |F/φ| <= 1,
+    // world axes, F = ∫ L ω dω); and the same flux ratio of the light of higher orders (flux).
+    // Light of low orders is as peaked as the phase (Phase::lowOrderFactor), the rest is more
+    // diffuse (Phase::directionalFactor); one lobe for all the light left the cloud seen from the
+    // sun's side at g = 0.85 ×0.79 too dark (docs/trade.md). Files written before the split hold
+    // `flux` alone, the ratio of all the light, which is then read with that one lobe.
+    openvdb::Vec3SGrid::Ptr flux, lowFlux;
+    openvdb::FloatGrid::Ptr lowShare;
 
     // The grid as a dense lattice over its active box and a voxel of zeros around it: the same
     // trilinear values without a tree walk or leaf-crossing stencils. Made on the first lookup
@@ -82,6 +86,10 @@ public:
         if (msg.grid().flux && !phase.isotropic()) {
             flux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().flux);
             phase_ = phase;
+            if (msg.grid().lowFlux && msg.grid().lowShare) {
+                lowFlux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().lowFlux);
+                lowShare_ = std::make_unique<TrilinearSampler<openvdb::FloatGrid>>(*msg.grid().lowShare);
+            }
         }
     }
 
@@ -115,12 +123,19 @@ public:
         return flux_ ? isotropic * directional(world, view) : isotropic;
     }
     // That factor alone, for light scattered at `world` to travel along ω = −view (1 without the
-    // flux grid): Phase::directionalFactor of the flux ratio there.
+    // flux grid): the low orders' share of Phase::lowOrderFactor of their flux ratio there and the
+    // rest of Phase::directionalFactor of the higher orders'.
     float directional(const openvdb::Vec3d& world, const Vec3& view) const {
         if (!flux_) return 1.0f;
-        const openvdb::Vec3s r = flux_->sample(world * inverseVoxel_);
+        const openvdb::Vec3d index = world * inverseVoxel_;
+        const openvdb::Vec3s r = flux_->sample(index);
         const double along = -(r.x() * view.x + r.y() * view.y + r.z() * view.z);  // ω · F/φ
-        return float(phase_.directionalFactor(std::sqrt(double(r.lengthSqr())), along));
+        const double higher = phase_.directionalFactor(std::sqrt(double(r.lengthSqr())), along);
+        if (!lowFlux_) return float(higher);
+        const openvdb::Vec3s l = lowFlux_->sample(index);
+        const double lowAlong = -(l.x() * view.x + l.y() * view.y + l.z() * view.z);
+        const double share = std::clamp(double(lowShare_->sample(index)), 0.0, 1.0);
+        return float(share * phase_.lowOrderFactor(std::sqrt(double(l.lengthSqr())), lowAlong) + (1 - share) * higher);
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
@@ -197,6 +212,8 @@ private:
     float responseBelow_ = 0, responseAbove_ = 0;  // the response's first and last knots, as densities
     std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups
     Phase phase_;  // the scene's, with the flux grid
+    std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> lowFlux_;  // null: one lobe (older files)
+    std::unique_ptr<TrilinearSampler<openvdb::FloatGrid>> lowShare_;
 };
 
 }  // namespace lg

@@ -37,9 +37,13 @@ DensityResponse parseResponse(const std::string& text, const std::string& path) 
 
 constexpr const char* kGridName = "ms";
 constexpr const char* kFluxGridName = "ms_flux";  // MsgGrid::flux, with an anisotropic phase
+constexpr const char* kLowFluxGridName = "ms_flux_low";     // MsgGrid::lowFlux, with it
+constexpr const char* kLowShareGridName = "ms_low_share";  // MsgGrid::lowShare, with it
 constexpr const char* kEmissionGridName = "ms_emission";  // MsgFile::WithEmission
 constexpr const char* kFormatKey = "lightgraph_msg_format";
-constexpr int kFormatVersion = 1;
+// 2: the directional term in two parts (ms_flux_low, ms_low_share; ms_flux is then the higher
+// orders' alone). Isotropic MSGs are still written as 1, which every version reads.
+constexpr int kFormatVersion = 2;
 constexpr const char* kUnrecordedWorkingSpace = "Linear Rec.709";  // the built-in config's
 
 openvdb::Vec3d vdbBounds(Vec3 v) { return {v.x, v.y, v.z}; }
@@ -71,7 +75,7 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
     openvdb::initialize();
     auto grid = msg.grid().grid->deepCopy();
     grid->setName(kGridName);
-    grid->insertMeta(kFormatKey, openvdb::Int32Metadata(kFormatVersion));
+    grid->insertMeta(kFormatKey, openvdb::Int32Metadata(msg.grid().lowFlux ? kFormatVersion : 1));
     grid->insertMeta("lightgraph_version", openvdb::StringMetadata(lg_version_string()));
     grid->insertMeta("lightgraph_parameters", openvdb::StringMetadata(msg.parameters));
     grid->insertMeta("lightgraph_volume", openvdb::StringMetadata(msg.scene().volume->description()));
@@ -94,15 +98,19 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
         response << (k ? " " : "") << q.response.logDensity[k] << ':' << q.response.factor[k];
     grid->insertMeta("lightgraph_density_response", openvdb::StringMetadata(response.str()));
     openvdb::GridPtrVec grids{grid};
-    if (msg.grid().flux) {
-        auto flux = msg.grid().flux->deepCopy();
-        flux->setName(kFluxGridName);
-        grids.push_back(flux);
-    }
+    const auto named = [&](openvdb::GridBase::Ptr part, const char* name) {
+        if (!part) return;
+        part = part->deepCopyGrid();
+        part->setName(name);
+        grids.push_back(part);
+    };
+    named(msg.grid().flux, kFluxGridName);
+    named(msg.grid().lowFlux, kLowFluxGridName);
+    named(msg.grid().lowShare, kLowShareGridName);
     if (contents != MsgFile::Msg) {
         // One file a host loads as a volume object: its density (and emission) with the ms grids.
         const VolumeGrids& volume = msg.scene().volume->grids();
-        for (const std::string name : {kGridName, kFluxGridName, kEmissionGridName})
+        for (const std::string name : {kGridName, kFluxGridName, kLowFluxGridName, kLowShareGridName, kEmissionGridName})
             if (volume.density->getName() == name || (volume.emission && volume.emission->getName() == name))
                 fail(Status::InvalidArgument, "the volume has a grid named '" + name + "' already");
         grids.push_back(volume.density);
@@ -150,8 +158,9 @@ void checkNodesWithinVolume(openvdb::io::File& file, const std::string& name, co
 
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
-    openvdb::GridBase::Ptr base, fluxBase;
-    const VdbLayout layout = checkVdbLayout(path, {kGridName, kFluxGridName});  // before OpenVDB parses anything
+    openvdb::GridBase::Ptr base, fluxBase, lowFluxBase, lowShareBase;
+    // before OpenVDB parses anything
+    const VdbLayout layout = checkVdbLayout(path, {kGridName, kFluxGridName, kLowFluxGridName, kLowShareGridName});
     try {
         openvdb::io::File file(path);
         file.open(false);
@@ -161,12 +170,16 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
             fail(Status::Format, "grid 'ms' in '" + path + "' is not a vec3s grid LightGraph can check");
         checkNodesWithinVolume(file, kGridName, layout, *scene->volume, path);
         base = file.readGrid(kGridName);
-        if (file.hasGrid(kFluxGridName)) {
-            if (!layout.checked(kFluxGridName))
-                fail(Status::Format, "grid 'ms_flux' in '" + path + "' is not a vec3s grid LightGraph can check");
-            checkNodesWithinVolume(file, kFluxGridName, layout, *scene->volume, path);
-            fluxBase = file.readGrid(kFluxGridName);
-        }
+        const auto optional = [&](const char* name) -> openvdb::GridBase::Ptr {
+            if (!file.hasGrid(name)) return nullptr;
+            if (!layout.checked(name))
+                fail(Status::Format, "grid '" + std::string(name) + "' in '" + path + "' is not a grid LightGraph can check");
+            checkNodesWithinVolume(file, name, layout, *scene->volume, path);
+            return file.readGrid(name);
+        };
+        fluxBase = optional(kFluxGridName);
+        lowFluxBase = optional(kLowFluxGridName);
+        lowShareBase = optional(kLowShareGridName);
         file.close();
     } catch (const Error&) {
         throw;
@@ -203,16 +216,35 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     }
     auto msgGrid = std::make_unique<MsgGrid>();
     msgGrid->grid = grid;
+    // The directional term's grids: on the 'ms' grid's voxels, flux ratios of length at most 1
+    // and a share in [0, 1]; the low orders' two together, and only beside ms_flux.
+    const auto part = [&](const openvdb::GridBase::Ptr& base, const char* name, auto typed) {
+        using GridT = typename decltype(typed)::element_type;
+        const std::string where = "grid '" + std::string(name) + "' in '" + path + "'";
+        auto g = openvdb::gridPtrCast<GridT>(base);
+        if (!g) fail(Status::Format, where + " is a " + base->valueType() + " grid, not " + openvdb::typeNameAsString<typename GridT::ValueType>());
+        if (g->transform() != grid->transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
+        return std::make_pair(g, where);
+    };
     if (fluxBase) {
-        const std::string where = "grid 'ms_flux' in '" + path + "'";
-        auto flux = openvdb::gridPtrCast<openvdb::Vec3SGrid>(fluxBase);
-        if (!flux) fail(Status::Format, where + " is a " + fluxBase->valueType() + " grid, not vec3s");
-        if (flux->transform() != grid->transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
-        for (auto it = flux->cbeginValueOn(); it; ++it)
-            if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
-                fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
-        msgGrid->flux = flux;
+        for (const auto& [base, name] : {std::make_pair(fluxBase, kFluxGridName), std::make_pair(lowFluxBase, kLowFluxGridName)}) {
+            if (!base) continue;
+            const auto [flux, where] = part(base, name, openvdb::Vec3SGrid::Ptr());
+            for (auto it = flux->cbeginValueOn(); it; ++it)
+                if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
+                    fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
+            (name == kFluxGridName ? msgGrid->flux : msgGrid->lowFlux) = flux;
+        }
+        if (lowShareBase) {
+            const auto [share, where] = part(lowShareBase, kLowShareGridName, openvdb::FloatGrid::Ptr());
+            for (auto it = share->cbeginValueOn(); it; ++it)
+                if (!(*it >= 0 && *it <= 1)) fail(Status::Format, where + " has a value that is not a share (outside [0, 1])");
+            msgGrid->lowShare = share;
+        }
     }
+    if ((lowFluxBase || lowShareBase) && !(fluxBase && lowFluxBase && lowShareBase))
+        fail(Status::Format, "'" + path + "' has only part of the directional term (grids 'ms_flux', 'ms_flux_low' and "
+                                          "'ms_low_share' come together)");
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();

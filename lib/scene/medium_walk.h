@@ -102,6 +102,10 @@ public:
         return sum;
     }
 
+    // The orders of scattering whose light the MSG's directional term takes to have the phase's
+    // own shape (MsgGrid::lowFlux): twice scattered light is still about as peaked as the phase.
+    static constexpr int kLowOrders = 2;
+
     // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
     // roulette (or after maxBounces collisions); with bounces = b > 0 it ends at the b-th
     // collision y_b and adds β_b α remainder(y_b, ρ, ω_b), `remainder` standing for the multiply
@@ -111,9 +115,12 @@ public:
     // else uniformly, as the probes' fluence needs.
     // `firstDirection` (may be null) receives the walk's first direction: the estimate is that of
     // light arriving at x travelling against it (what the probes' flux estimate needs).
+    // `lowOrders` (may be null) receives the part of the estimate that the lights' light brings
+    // after at most kLowOrders scatterings (their next-event estimates at the walk's first
+    // kLowOrders collisions; emission not included).
     template <typename Remainder>
     Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder,
-                const Vec3* view = nullptr, Vec3* firstDirection = nullptr) {
+                const Vec3* view = nullptr, Vec3* firstDirection = nullptr, Rgb* lowOrders = nullptr) {
         Rgb beta(1.0f), sum;
         Vec3 p = x;
         const bool anisotropic = !shading_.phase.isotropic();
@@ -125,7 +132,9 @@ public:
             if (k > 1 && anisotropic) dir = scatter(dir, rng);
             else if (k > 1) dir = uniformSphereDirection(rng);
             if (!collide(p, dir, rng, beta, p, rho)) break;
-            sum += beta * (shading_.albedo * directFluence(p, rng, anisotropic ? &dir : nullptr) + emitted(p, rho));
+            const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr);
+            sum += beta * (shading_.albedo * direct + emitted(p, rho));
+            if (lowOrders && k <= kLowOrders) *lowOrders += beta * shading_.albedo * direct;
             if (k == bounces) {
                 sum += beta * shading_.albedo * remainder(p, rho, dir);
                 break;

@@ -68,6 +68,27 @@ struct Phase {
         return 2 * kappa * std::exp(kappa * (cosine - 1)) / -std::expm1(-2 * kappa);
     }
 
+    // The same for light of the phase's own shape: radiance φ HG_m(ω'·F̂) with mean cosine m =
+    // |F|/φ, as light scattered once or twice is (light scattered once is the phase itself about
+    // the light's direction). A Henyey–Greenstein lobe convolved with another is one again whose
+    // asymmetry is the product (their Legendre coefficients g^l multiply), so this is exact for
+    // such light: Σ lobes w 4π HG_{g m}(ω·F̂). Its tails are far heavier than the von Mises–Fisher
+    // lobe's of the same mean cosine: at g m = 0.7, ×4 at 120° from F, ×15 straight back.
+    double lowOrderFactor(double fluxRatio, double along) const {
+        if (!(fluxRatio > 1e-6)) return 1;
+        const double cosine = std::clamp(along / fluxRatio, -1.0, 1.0);
+        const auto lobe = [&](double g) {
+            return 4 * kPi * henyeyGreenstein(std::clamp(g * std::min(fluxRatio, 1.0), -kMaxLowOrderMean, kMaxLowOrderMean),
+                                              cosine);
+        };
+        if (backWeight == 0) return lobe(forward);
+        if (backWeight == 1) return lobe(back);
+        return (1 - backWeight) * lobe(forward) + backWeight * lobe(back);
+    }
+    // Caps g m in lowOrderFactor: 4π HG at 0.98 peaks at ~5000, beyond what a coarse grid's flux
+    // can place.
+    static constexpr double kMaxLowOrderMean = 0.98;
+
     // A direction of travel after scattering light that travelled along unit `from`, with density
     // evaluate(from · result): `pick` chooses the lobe, u1 and u2 the cosine and the azimuth.
     Vec3 sample(const Vec3& from, double pick, double u1, double u2) const {

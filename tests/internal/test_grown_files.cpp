@@ -1,7 +1,8 @@
 // Files LightGraph wrote (light caches, an MSG) rewritten with OpenVDB with one voxel far outside
 // what they cover, then read back: the grid is refused, naming its nodes, before OpenVDB reads
 // its values (what a reader allocates is bounded by the scene, not by the file); the files as
-// written still read. Public API plus OpenVDB to rewrite the files.
+// written still read. An MSG's directional grids are also refused apart or out of range. Public
+// API plus OpenVDB to rewrite the files.
 #include <openvdb/openvdb.h>
 
 extern "C" {
@@ -31,6 +32,22 @@ void growGrid(const std::string& path, const std::string& grown, const std::stri
     openvdb::io::File out(grown);
     out.write(*grids, *meta);
     out.close();
+}
+
+// `path` rewritten to `out` with `edit` applied to its grids (it may drop some).
+template <typename Edit>
+void rewriteGrids(const std::string& path, const std::string& out, Edit&& edit) {
+    openvdb::io::File in(path);
+    in.open();
+    openvdb::GridPtrVecPtr grids = in.getGrids();
+    openvdb::MetaMap::Ptr meta = in.getMetadata();
+    in.close();
+    openvdb::GridPtrVec kept;
+    for (const openvdb::GridBase::Ptr& grid : *grids)
+        if (edit(grid)) kept.push_back(grid);
+    openvdb::io::File file(out);
+    file.write(kept, *meta);
+    file.close();
 }
 
 void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state) {
@@ -81,7 +98,7 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     lg_msg* back = nullptr;
     LG_CHECK(lg_msg_read(ctx, forward, written.c_str(), &back));
     lg_msg_release(back);
-    for (const char* name : {"ms", "ms_flux"}) {
+    for (const char* name : {"ms", "ms_flux", "ms_flux_low", "ms_low_share"}) {
         growGrid(written, grownMsg, name);
         back = nullptr;
         LG_EXPECT_ERROR(lg_msg_read(ctx, forward, grownMsg.c_str(), &back), LG_ERROR_FORMAT, "over the volume's bounds");
@@ -89,6 +106,17 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
                         (std::string("grid '") + name + "'").c_str());
         assert_null(back);
     }
+    // The low orders' share and flux come with ms_flux, and a share lies in [0, 1].
+    const std::string edited = std::string(test_tmp_dir()) + "/msg_edited.vdb";
+    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) { return g->getName() != "ms_low_share"; });
+    LG_EXPECT_ERROR(lg_msg_read(ctx, forward, edited.c_str(), &back), LG_ERROR_FORMAT, "come together");
+    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) {
+        if (auto share = openvdb::gridPtrCast<openvdb::FloatGrid>(g); share && g->getName() == "ms_low_share")
+            share->tree().beginValueOn().setValue(1.5f);
+        return true;
+    });
+    LG_EXPECT_ERROR(lg_msg_read(ctx, forward, edited.c_str(), &back), LG_ERROR_FORMAT, "not a share");
+    assert_null(back);
 
     lg_msg_release(msg);
     lg_graph_release(graph);

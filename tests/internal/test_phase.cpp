@@ -1,7 +1,8 @@
 // The phase function (scene/phase.h): Henyey–Greenstein lobes and their mix integrate to one,
 // g = 0 is 1/(4π), the mean cosine is g, and sampling draws directions with the density that
-// evaluate() gives (a histogram in cos θ against the closed-form CDF over each bin), and the
-// directional factor of multiply scattered light averages to one.
+// evaluate() gives (a histogram in cos θ against the closed-form CDF over each bin), the
+// directional factor of multiply scattered light averages to one, and the low orders' factor is
+// the phase convolved with light of its shape.
 #include <cmath>
 #include <vector>
 
@@ -108,6 +109,35 @@ void directional_factor_averages_to_one(void**) {
     assert_true(mix.directionalFactor(m, -m) > single.directionalFactor(m, -m));
 }
 
+// The low orders' factor is exact for light of the phase's own shape: light whose radiance is
+// φ HG_m(ω'·F̂), scattered once more by the phase into ω, is 4π ∫ p(ω'·ω) HG_m(ω'·F̂) dω' times
+// φ/(4π) — here by quadrature over ω' (midpoint rule in cos θ' and the azimuth) — and the factor
+// is 1 without flux.
+void low_order_factor_is_the_phase_convolved_with_its_light(void**) {
+    constexpr int kCosines = 2000, kAzimuths = 1000;
+    for (const lg::Phase& p : {lg::Phase{0.85, 0, 0}, lg::Phase{-0.5, 0, 0}, lg::Phase{0.3, 0, 0}, lg::Phase{0.8, -0.4, 0.3}}) {
+        for (double m : {0.3, 0.7}) {
+            for (double beta : {0.0, 1.0, 2.0, 3.1}) {  // the angle between ω and F̂ = z
+                const double cb = std::cos(beta), sb = std::sin(beta);
+                double sum = 0;
+                for (int i = 0; i < kCosines; ++i) {
+                    const double mu = -1 + (i + 0.5) * 2.0 / kCosines, s = std::sqrt(1 - mu * mu);
+                    const double light = lg::henyeyGreenstein(m, mu);
+                    for (int j = 0; j < kAzimuths; ++j) {
+                        const double phi = (j + 0.5) * 2 * lg::kPi / kAzimuths;
+                        const double scatter = s * std::cos(phi) * sb + mu * cb;  // ω' · ω, ω in the xz plane
+                        sum += p.evaluate(scatter) * light;
+                    }
+                }
+                const double exact = 4 * lg::kPi * sum * (2.0 / kCosines) * (2 * lg::kPi / kAzimuths);
+                const double factor = p.lowOrderFactor(m, m * cb);
+                assert_true(std::fabs(factor / exact - 1) < 0.01);
+            }
+        }
+        assert_true(p.lowOrderFactor(0, 0) == 1);
+    }
+}
+
 }  // namespace
 
 int main() {
@@ -116,6 +146,7 @@ int main() {
         cmocka_unit_test(lobes_integrate_to_one_with_mean_cosine_g),
         cmocka_unit_test(samples_follow_the_density),
         cmocka_unit_test(directional_factor_averages_to_one),
+        cmocka_unit_test(low_order_factor_is_the_phase_convolved_with_its_light),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -66,23 +66,22 @@ def test_multiple_scattering_matches_the_path_traced_reference(name):
 @pytest.mark.parametrize("name", ["cloud_g85", "cloud_back_g85"])
 def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name):
     """The study's cloud at anisotropy 0.85, lit from the camera's side and from behind: the MSG's
-    directional term (MsgGrid::flux) must keep the MS energy within 0.75-1.15 either way (an
-    isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90, bench/trade/held_out.py).
-    Measured over graph and bake seeds 0-3 (bench/trade/anisotropic_seeds.py; 2026-12-18, evening,
-    directional_probes 8, the flux smoothed over twice the correction's radius): energy 0.78-0.82 on
-    cloud_g85 (its known shortfall: seen from the sun's side the lobe returns too little light) and
-    0.97-1.02 on cloud_back_g85; MS error 0.23-0.29 and 0.21-0.24, full 0.21-0.25 and 0.18-0.21. Bounded at
-    0.36 MS and 0.32 full, which the bake with directional_probes 1 and the flux on the
-    correction's kernel (0.30-0.51 MS, energies 0.81-1.01) did not always meet (docs/trade.md)."""
+    directional term (MsgGrid::flux, lowFlux, lowShare) must keep the MS energy within 0.85-1.15
+    either way, as on the isotropic scenes (an isotropic lookup of the same fluence is x1.49 /
+    x0.43 at 160x90, bench/trade/held_out.py). Measured over graph and bake seeds 0-3
+    (bench/trade/anisotropic_seeds.py, 2026-12-18, night): energy 0.95-0.97 on cloud_g85 and
+    0.98-1.02 on cloud_back_g85; MS error 0.17 and 0.21-0.23, full 0.15 and 0.18-0.20.
+    One von Mises-Fisher lobe for all the light (before the low orders were held apart) gave
+    0.78-0.82 in energy from the sun's side and MS error 0.23-0.29, which these bounds refuse."""
     ref = reference(name)
     ms, beauty, mask, msg = render(name, ref)
     energy = ms[mask].mean() / ref["ms"][mask].mean()
     ms_error = rel_error(ms, ref["ms"], ref["ms_std"], mask)
     full_error = rel_error(beauty, ref["full"], ref["full_std"], mask)
     print(f"{name}: MS energy x{energy:.3f}, MS error {ms_error:.3f}, full error {full_error:.3f}")
-    assert 0.75 <= energy <= 1.15
-    assert ms_error <= 0.36
-    assert full_error <= 0.32
+    assert 0.85 <= energy <= 1.15
+    assert ms_error <= 0.28
+    assert full_error <= 0.25
 
 
 def test_without_calibration_the_held_out_energy_is_off():

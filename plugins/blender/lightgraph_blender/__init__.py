@@ -114,9 +114,13 @@ def _wire_material(material, node, mean_cosine: float = 0.0) -> None:
 
 
 def _lobe_nodes(add, links, mean_cosine: float):
-    """MsgSampler::directional as nodes: with r = ms_flux (F/φ, object space) and ω the direction
-    to the eye (Geometry's Incoming, into object space), 2κ e^{κ(c − 1)} / (1 − e^{−2κ}) with
-    c = sign(ḡ) ω·r/|r|, a = min(|ḡ| |r|, 0.95) and κ = a (3 − a²)/(1 − a²)."""
+    """MsgSampler::directional as nodes, with ω the direction to the eye (Geometry's Incoming,
+    into object space): s × 4π HG_a(c_l) + (1 − s) × vMF, s = ms_low_share, the light of low
+    orders of the phase's own shape — (1 − a²) / (1 + a² − 2 a c_l)^{3/2} with r_l = ms_flux_low,
+    c_l = ω·r_l/|r_l|, a = clamp(ḡ |r_l|, ±0.98) — and the higher orders' von Mises–Fisher lobe
+    2κ e^{κ(c − 1)} / (1 − e^{−2κ}) with r = ms_flux, c = sign(ḡ) ω·r/|r|, a = min(|ḡ| |r|,
+    0.95) and κ = a (3 − a²)/(1 − a²). Without the grids (a skipped bake) every attribute reads 0
+    and the factor is 1."""
     def math_node(name, operation, a=None, b=None):
         n = add("ShaderNodeMath", name, operation=operation)
         for index, value in enumerate((a, b)):
@@ -128,20 +132,27 @@ def _lobe_nodes(add, links, mean_cosine: float):
                 links.new(value, n.inputs[index])
         return n.outputs[0]
 
-    flux = add("ShaderNodeAttribute", "ms_flux", attribute_name="ms_flux", attribute_type="GEOMETRY")
     geometry = add("ShaderNodeNewGeometry", "geometry")
     to_object = add("ShaderNodeVectorTransform", "incoming in object space", vector_type="VECTOR",
                     convert_from="WORLD", convert_to="OBJECT")
     links.new(geometry.outputs["Incoming"], to_object.inputs[0])
     towards_eye = add("ShaderNodeVectorMath", "towards eye", operation="NORMALIZE")
     links.new(to_object.outputs[0], towards_eye.inputs[0])
-    along = add("ShaderNodeVectorMath", "along", operation="DOT_PRODUCT")
-    links.new(towards_eye.outputs[0], along.inputs[0])
-    links.new(flux.outputs["Vector"], along.inputs[1])
-    magnitude = add("ShaderNodeVectorMath", "|r|", operation="LENGTH")
-    links.new(flux.outputs["Vector"], magnitude.inputs[0])
-    length = magnitude.outputs["Value"]
-    cosine = math_node("c", "DIVIDE", along.outputs["Value"], math_node("|r| floor", "MAXIMUM", length, 1e-6))
+
+    def flux_ratio(attribute):
+        """(ω · r / |r|, |r|) of a flux-ratio attribute."""
+        flux = add("ShaderNodeAttribute", attribute, attribute_name=attribute, attribute_type="GEOMETRY")
+        along = add("ShaderNodeVectorMath", attribute + " along", operation="DOT_PRODUCT")
+        links.new(towards_eye.outputs[0], along.inputs[0])
+        links.new(flux.outputs["Vector"], along.inputs[1])
+        magnitude = add("ShaderNodeVectorMath", attribute + " |r|", operation="LENGTH")
+        links.new(flux.outputs["Vector"], magnitude.inputs[0])
+        length = magnitude.outputs["Value"]
+        cosine = math_node(attribute + " c", "DIVIDE", along.outputs["Value"],
+                           math_node(attribute + " |r| floor", "MAXIMUM", length, 1e-6))
+        return cosine, length
+
+    cosine, length = flux_ratio("ms_flux")
     if mean_cosine < 0:
         cosine = math_node("c sign", "MULTIPLY", cosine, -1.0)
     a = math_node("a", "MAXIMUM", math_node("a cap", "MINIMUM", math_node("g|r|", "MULTIPLY", length, abs(mean_cosine)),
@@ -152,7 +163,20 @@ def _lobe_nodes(add, links, mean_cosine: float):
     peak = math_node("e^κ(c-1)", "EXPONENT", math_node("κ(c-1)", "MULTIPLY", kappa,
                                                        math_node("c-1", "SUBTRACT", cosine, 1.0)))
     tail = math_node("1-e^-2κ", "SUBTRACT", 1.0, math_node("e^-2κ", "EXPONENT", math_node("-2κ", "MULTIPLY", kappa, -2.0)))
-    return math_node("lobe", "DIVIDE", math_node("2κ e", "MULTIPLY", math_node("2κ", "MULTIPLY", kappa, 2.0), peak), tail)
+    higher = math_node("lobe", "DIVIDE", math_node("2κ e", "MULTIPLY", math_node("2κ", "MULTIPLY", kappa, 2.0), peak), tail)
+
+    low_cosine, low_length = flux_ratio("ms_flux_low")
+    b = math_node("low a", "MAXIMUM", math_node("low a cap", "MINIMUM",
+                                                math_node("g|r_l|", "MULTIPLY", low_length, mean_cosine), 0.98), -0.98)
+    b2 = math_node("low a²", "MULTIPLY", b, b)
+    base = math_node("1+a²-2ac", "SUBTRACT", math_node("1+a²", "ADD", b2, 1.0),
+                     math_node("2ac", "MULTIPLY", math_node("2a", "MULTIPLY", b, 2.0), low_cosine))
+    low = math_node("low lobe", "DIVIDE", math_node("1-a² low", "SUBTRACT", 1.0, b2),
+                    math_node("^1.5", "POWER", math_node("base floor", "MAXIMUM", base, 1e-6), 1.5))
+    share = add("ShaderNodeAttribute", "ms_low_share", attribute_name="ms_low_share", attribute_type="GEOMETRY")
+    return math_node("by share", "ADD", higher,
+                     math_node("s (low - lobe)", "MULTIPLY", share.outputs["Fac"],
+                               math_node("low - lobe", "SUBTRACT", low, higher)))
 
 
 def bake(context, obj) -> Dict[str, Any]:
