@@ -531,7 +531,7 @@ LG_API lg_status lg_msg_write_with_volume(const lg_msg* msg, const char* path);
  * without rebuilding the density mask and response itself (with an anisotropic phase, times the
  * directional factor of docs/multiple-scattering.md, which depends on the view). One thread.
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_INVALID_ARGUMENT (NULL, a volume grid named "ms",
- * "ms_flux", "ms_flux_low", "ms_low_share" or "ms_emission"). Since 0.4. */
+ * "ms_flux", "ms_flux_low_<l>", "ms_low_share_<l>" or "ms_emission"). Since 0.4. */
 LG_API lg_status lg_msg_write_with_emission(const lg_msg* msg, const char* path);
 /* Reads an MSG written by lg_msg_write for `scene` (a scene over the same volume).
  * @return LG_OK; LG_ERROR_IO; LG_ERROR_FORMAT (not VDB, corrupt, wrong grid type, no

@@ -12,9 +12,15 @@ bake says of itself (lg_msg_quality). Scenes:
             sun, σ_s 10, σ_a 1), fire_sun (fire smoke, σ_s 15, σ_a 1), thick999 (albedo 0.999),
             cloud_point (a third procedural cloud under one point light), plume_sky (the plume
             under a constant sky alone)
+            (on request, added later) cloud7_tinted (chromatic σ), plume_thin (σ_s 2.5, σ_a 0.5, sun
+            and sky), cloud_dark (64³, albedo 0.5), fire_two_lights (a sun and a point light),
+            cloud_close (a close, wide view)
   phase     (on request) cloud_g85: the study's cloud at anisotropy 0.85; cloud_back: its sun moved
             behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
-            plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2)
+            plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2); held out:
+            cloud_point_g9, plume_sky_g8, fire_two_lights_g7, cloud_close_g85 (those scenes at
+            g = 0.9 / 0.8 / 0.7 / 0.85), and fire_g7_sun / fire_g7_point (fire_two_lights_g7 under
+            each of its lights alone)
 
     .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...] [--seeds N]
 
@@ -157,6 +163,14 @@ def with_phase(build, anisotropy: float):
     return anisotropic
 
 
+def light_alone(build, index: int):
+    """A scene of `build` lit by its light `index` alone (to see what each of several lights does)."""
+    def alone(ctx):
+        scene, camera = build(ctx)
+        return lg.Scene(scene.volume, [scene.lights[index]], context=ctx, **scene.shading), camera
+    return alone
+
+
 @dataclass
 class Case:
     name: str
@@ -198,6 +212,9 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("plume_sky_g8", size(216, 288), with_phase(plume_sky, 0.8), 512, True),
         Case("fire_two_lights_g7", size(216, 288), with_phase(fire_two_lights, 0.7), 512, True),
         Case("cloud_close_g85", size(320, 180), with_phase(cloud_close, 0.85), 1024, True),
+        # fire_two_lights_g7 under each of its lights alone (a diagnostic of the two together).
+        Case("fire_g7_sun", size(216, 288), light_alone(with_phase(fire_two_lights, 0.7), 0), 512, True),
+        Case("fire_g7_point", size(216, 288), light_alone(with_phase(fire_two_lights, 0.7), 1), 512, True),
     ]}
 
 

@@ -99,7 +99,8 @@ public:
         : settings_(settings), region_(region), bounds_(bounds), grid_(*scene.volume->grids().density), density_(scene.volume->grids()),
           walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
           minExtinction_(std::min({extinction_.r, extinction_.g, extinction_.b})),
-          densityMax_(walk_.medium()(densityMax)) {}
+          densityMax_(walk_.medium()(densityMax)),
+          lowOrders_(std::min(scene.lights.size(), MsgGrid::kMaxLowOrderLights)) {}
 
     // A position drawn in proportion to the medium's density, or with visibility weighting to
     // density times the mean transmittance to outside (how likely a camera anywhere sees the
@@ -114,15 +115,20 @@ public:
     // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette),
     // and in `flux` that of its net flux, luminance only: the fluence arrives travelling against
     // the walk's first direction ω, so the flux estimate is −ω times its luminance. `low` and
-    // `lowFlux` receive the same two of the light scattered at most MediumWalk::kLowOrders times.
-    Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux, float& low, Vec3& lowFlux) {
+    // `lowFlux` (one per light) add the same two of each light's light scattered at most
+    // MediumWalk::kLowOrders times, halved (the probe's two walks are averaged).
+    // Both null when the phase is isotropic.
+    Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux, float* low, Vec3* lowFlux) {
         Vec3 first;
-        Rgb lowOrders;
+        std::fill(lowOrders_.begin(), lowOrders_.end(), Rgb());
         const Rgb phi = walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float, const Vec3&) { return Rgb(); },
-                                      nullptr, &first, &lowOrders);
+                                      nullptr, &first, low ? lowOrders_.data() : nullptr, lowOrders_.size());
         flux = first * -double(phi.luminance());
-        low = lowOrders.luminance();
-        lowFlux = first * -double(low);
+        for (size_t l = 0; low && l < lowOrders_.size(); ++l) {
+            const float luminance = lowOrders_[l].luminance();
+            low[l] += 0.5f * luminance;
+            lowFlux[l] = lowFlux[l] + first * (-0.5 * double(luminance));
+        }
         return phi;
     }
 
@@ -172,6 +178,7 @@ private:
     Rgb extinction_;
     double minExtinction_;
     float densityMax_;
+    std::vector<Rgb> lowOrders_;  // one walk's, by light
 };
 
 // The correction from kernel sums of the probes' fluence F and of the lookup G around a point:
@@ -348,13 +355,15 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     const float densityMax = maxActiveValue(density);
     const BoundingSphere bounds(density);
     const size_t count = static_cast<size_t>(n);
-    context.checkMemory(double(count) * (3 * sizeof(Vec3) + 3 * sizeof(Rgb) + sizeof(float) + 1),
+    const bool directional = !lights.shading.phase.isotropic();
+    // The low orders' values per probe: one per light, up to MsgGrid::kMaxLowOrderLights.
+    const size_t perLight = directional ? std::min(lights.lights.size(), MsgGrid::kMaxLowOrderLights) : 0;
+    context.checkMemory(double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + 1 + perLight * (sizeof(Vec3) + sizeof(float))),
                         "the bake's " + std::to_string(n) + " probes");
     std::vector<Vec3> positions(count);
     std::vector<Rgb> first(count), second(count), direct(count);
-    std::vector<Vec3> flux(count), lowFlux(count);
-    std::vector<float> lowFluence(count);
-    const bool directional = !lights.shading.phase.isotropic();
+    std::vector<Vec3> flux(count), lowFlux(count * perLight);
+    std::vector<float> lowFluence(count * perLight);
     std::vector<char> found(count, 0);
     Progress progress(context, "calibrate", uint64_t(n));
     context.run([&] {
@@ -366,18 +375,18 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
                 if (!tracer.drawPosition(rng, positions[size_t(p)])) continue;
                 found[size_t(p)] = 1;
                 RandomStream a = rng.split(1), b = rng.split(2), d = rng.split(3);
-                Vec3 fluxA, fluxB, lowFluxA, lowFluxB;
-                float lowA, lowB;
-                first[size_t(p)] = tracer.walk(positions[size_t(p)], a, fluxA, lowA, lowFluxA);
-                second[size_t(p)] = tracer.walk(positions[size_t(p)], b, fluxB, lowB, lowFluxB);
+                Vec3 fluxA, fluxB;
+                float* low = directional ? &lowFluence[size_t(p) * perLight] : nullptr;
+                Vec3* lowF = directional ? &lowFlux[size_t(p) * perLight] : nullptr;
+                first[size_t(p)] = tracer.walk(positions[size_t(p)], a, fluxA, low, lowF);
+                second[size_t(p)] = tracer.walk(positions[size_t(p)], b, fluxB, low, lowF);
                 flux[size_t(p)] = (fluxA + fluxB) * 0.5;
-                lowFlux[size_t(p)] = (lowFluxA + lowFluxB) * 0.5;
-                lowFluence[size_t(p)] = 0.5f * (lowA + lowB);
                 direct[size_t(p)] = tracer.directFluence(positions[size_t(p)], d);
             }
         });
     });
     progress.throwIfCancelled();
+    out.lights = perLight;
     for (size_t p = 0; p < count; ++p) {
         if (!found[p]) continue;
         out.positions.push_back(positions[p]);
@@ -386,8 +395,9 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
         out.direct.push_back(direct[p]);
         if (!directional) continue;
         out.flux.push_back(flux[p]);
-        out.lowFlux.push_back(lowFlux[p]);
-        out.lowFluence.push_back(lowFluence[p]);
+        out.lowFlux.insert(out.lowFlux.end(), lowFlux.begin() + p * perLight, lowFlux.begin() + (p + 1) * perLight);
+        out.lowFluence.insert(out.lowFluence.end(), lowFluence.begin() + p * perLight,
+                              lowFluence.begin() + (p + 1) * perLight);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -540,7 +550,8 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     report.msToSingle = sumDirect > 0 ? sumFluence / sumDirect : 0;
 
     // The correction's and the directional term's kernel sums at the voxels' centres.
-    const bool directional = probes.flux.size() == n && probes.lowFlux.size() == n;
+    const size_t lowLights = probes.lights;
+    const bool directional = probes.flux.size() == n && probes.lowFlux.size() == n * lowLights;
     const double priorFluence = settings.priorProbes * sumFluence / double(n);
     // The flux is smoothed over kFluxKernelScale times the correction's radius (its probes' flux
     // estimates are noisier than their fluence), with the prior scaled to the larger kernel.
@@ -553,51 +564,58 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         gatherSums(context, lattice, centres, [&](size_t q) { return graph[q]; },
                    [&](size_t v, const Rgb& sum) { underGraph[v] = sum; }, &probes.positions);
     }
-    // The directional term's sums (luminance): the fluence and flux of all the light, and of the
-    // light of low orders.
-    struct FluxSums {
-        float fluence = 0, lowFluence = 0;
-        Vec3 flux, lowFlux;
-    };
-    std::vector<FluxSums> underFlux(directional ? centres.size() : 0);
+    // The directional term's sums (luminance) at each voxel, 4 (1 + lowLights) values: the fluence
+    // and flux of all the light, then of each light's low orders.
+    const size_t channels = 4 * (1 + lowLights);
+    std::vector<float> underFlux(directional ? centres.size() * channels : 0);
     if (directional) {
         const double fluxRadius = radius * kFluxKernelScale;
-        KernelLattice lattice(lo, hi, fluxRadius, twoSigma2 * kFluxKernelScale * kFluxKernelScale, 8,
+        context.checkMemory(double(underFlux.size()) * sizeof(float) +
+                                KernelLattice::bytes(lo, hi, fluxRadius, int(channels), kMaxLatticeNodes),
+                            "the directional term's kernel sums for " + std::to_string(lowLights) + " lights");
+        KernelLattice lattice(lo, hi, fluxRadius, twoSigma2 * kFluxKernelScale * kFluxKernelScale, int(channels),
                               kMaxLatticeNodes);
+        std::vector<float> v(channels);
         for (size_t q = 0; q < n; ++q) {
-            const Vec3 &f = probes.flux[q], &l = probes.lowFlux[q];
-            const float v[8] = {fluence[q].luminance(), float(f.x), float(f.y), float(f.z),
-                                probes.lowFluence[q], float(l.x), float(l.y), float(l.z)};
-            lattice.splat(probes.positions[q], v);
+            const Vec3& f = probes.flux[q];
+            v[0] = fluence[q].luminance(), v[1] = float(f.x), v[2] = float(f.y), v[3] = float(f.z);
+            for (size_t l = 0; l < lowLights; ++l) {
+                const Vec3& g = probes.lowFlux[q * lowLights + l];
+                float* c = &v[4 * (1 + l)];
+                c[0] = probes.lowFluence[q * lowLights + l], c[1] = float(g.x), c[2] = float(g.y), c[3] = float(g.z);
+            }
+            lattice.splat(probes.positions[q], v.data());
         }
         lattice.blur(context);
-        forEachProbe(context, centres.size(), [&](size_t v) {
-            float sum[8];
-            lattice.gather(centres[v], sum);
-            underFlux[v] = {sum[0], sum[4], Vec3(sum[1], sum[2], sum[3]), Vec3(sum[5], sum[6], sum[7])};
-        });
+        forEachProbe(context, centres.size(), [&](size_t i) { lattice.gather(centres[i], &underFlux[i * channels]); });
     }
-    // The low orders' share of the fluence over all probes, which the local shares shrink to.
-    double sumLow = 0;
-    for (size_t q = 0; directional && q < n; ++q) sumLow += probes.lowFluence[q];
-    const double globalLowShare = directional && sumFluence > 0 ? std::clamp(sumLow / sumFluence, 0.0, 1.0) : 0;
+    // Each light's low orders' share of the fluence over all probes, which the local shares shrink to.
+    std::vector<double> globalLowShare(directional ? lowLights : 0, 0.0);
+    for (size_t l = 0; l < globalLowShare.size(); ++l) {
+        double sumLow = 0;
+        for (size_t q = 0; q < n; ++q) sumLow += probes.lowFluence[q * lowLights + l];
+        globalLowShare[l] = sumFluence > 0 ? std::clamp(sumLow / sumFluence, 0.0, 1.0) : 0;
+    }
+    double globalHighShare = 1;
+    for (double share : globalLowShare) globalHighShare -= share;
+    globalHighShare = std::max(globalHighShare, 0.0);
 
     // Apply: every active MSG voxel times the correction at its centre. With the probes' flux,
-    // the directional term's grids on the same voxels (MsgGrid::flux, lowFlux, lowShare): the low
-    // orders' share of the fluence, and the net flux over the fluence of the low and of the higher
-    // orders, each shrunk (the share to the global share, the fluxes to no direction) by
-    // priorProbes probes' worth of the mean fluence where few probes are near.
+    // the directional term's grids on the same voxels (MsgGrid::flux, low): each light's low
+    // orders' share of the fluence and their net flux over their fluence, and the same ratio of
+    // the rest (the higher orders and emission), each shrunk (the shares to the global shares,
+    // the fluxes to no direction) by priorProbes probes' worth of the mean fluence where few
+    // probes are near.
+    const auto onVoxels = [&](auto g) {
+        g->setTransform(grid.grid->transform().copy());
+        g->tree().topologyUnion(grid.grid->tree());
+        return g;
+    };
     if (directional) {
-        grid.flux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
-        grid.lowFlux = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
-        grid.lowShare = openvdb::FloatGrid::create(0.0f);
-        for (openvdb::GridBase* g : {static_cast<openvdb::GridBase*>(grid.flux.get()),
-                                     static_cast<openvdb::GridBase*>(grid.lowFlux.get()),
-                                     static_cast<openvdb::GridBase*>(grid.lowShare.get())})
-            g->setTransform(grid.grid->transform().copy());
-        grid.flux->tree().topologyUnion(grid.grid->tree());
-        grid.lowFlux->tree().topologyUnion(grid.grid->tree());
-        grid.lowShare->tree().topologyUnion(grid.grid->tree());
+        grid.flux = onVoxels(openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f)));
+        grid.low.resize(lowLights);
+        for (MsgGrid::LowOrders& low : grid.low)
+            low = {onVoxels(openvdb::FloatGrid::create(0.0f)), onVoxels(openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f)))};
     }
     // F / φ with |F| <= φ.
     const auto ratio = [](const Vec3& flux, double fluence) {
@@ -607,12 +625,15 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         return openvdb::Vec3s(float(r.x), float(r.y), float(r.z));
     };
     {
-        std::unique_ptr<openvdb::Vec3SGrid::Accessor> fluxValues, lowFluxValues;
-        std::unique_ptr<openvdb::FloatGrid::Accessor> shareValues;
+        std::unique_ptr<openvdb::Vec3SGrid::Accessor> fluxValues;
+        std::vector<openvdb::Vec3SGrid::Accessor> lowFluxValues;
+        std::vector<openvdb::FloatGrid::Accessor> shareValues;
         if (directional) {
             fluxValues = std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.flux->getAccessor());
-            lowFluxValues = std::make_unique<openvdb::Vec3SGrid::Accessor>(grid.lowFlux->getAccessor());
-            shareValues = std::make_unique<openvdb::FloatGrid::Accessor>(grid.lowShare->getAccessor());
+            for (const MsgGrid::LowOrders& low : grid.low) {
+                lowFluxValues.push_back(low.flux->getAccessor());
+                shareValues.push_back(low.share->getAccessor());
+            }
         }
         size_t index = 0;  // the voxels in the order `centres` holds them
         for (auto v = grid.grid->beginValueOn(); v; ++v) {
@@ -622,13 +643,20 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             const openvdb::Vec3s m = *v;
             v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
             if (!directional) continue;
-            const FluxSums& u = underFlux[i];
-            const double lowFluence = priorFlux * globalLowShare + double(u.lowFluence);
-            const double highFluence = priorFlux * (1 - globalLowShare) + double(u.fluence - u.lowFluence);
-            const double share = lowFluence + highFluence > 0 ? lowFluence / (lowFluence + highFluence) : globalLowShare;
-            shareValues->setValueOnly(v.getCoord(), float(std::clamp(share, 0.0, 1.0)));
-            lowFluxValues->setValueOnly(v.getCoord(), ratio(u.lowFlux, lowFluence));
-            fluxValues->setValueOnly(v.getCoord(), ratio(u.flux - u.lowFlux, highFluence));
+            const float* u = &underFlux[i * channels];
+            const double total = priorFlux + double(u[0]);
+            Vec3 highFlux(u[1], u[2], u[3]);
+            double highFluence = priorFlux * globalHighShare + double(u[0]);
+            for (size_t l = 0; l < lowLights; ++l) {
+                const float* c = &u[4 * (1 + l)];
+                const double lowFluence = priorFlux * globalLowShare[l] + double(c[0]);
+                const Vec3 lowFlux(c[1], c[2], c[3]);
+                shareValues[l].setValueOnly(v.getCoord(), float(std::clamp(total > 0 ? lowFluence / total : 0.0, 0.0, 1.0)));
+                lowFluxValues[l].setValueOnly(v.getCoord(), ratio(lowFlux, lowFluence));
+                highFlux = highFlux - lowFlux;
+                highFluence -= double(c[0]);
+            }
+            fluxValues->setValueOnly(v.getCoord(), ratio(highFlux, highFluence));
         }
     }
     report.seconds = probes.seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -118,9 +118,11 @@ struct ProbeSet {
     // each probe (a luminance vector, from both walks: each estimates the light arriving against
     // its first direction ω), which the grid's directional term is fitted to. Empty when isotropic.
     std::vector<Vec3> flux;
-    // With an anisotropic phase, the same two of the light scattered at most
+    // With an anisotropic phase, the same two of each light's light scattered at most
     // MediumWalk::kLowOrders times (its fluence as luminance), which the grid holds apart
-    // (MsgGrid::lowFlux). Empty when isotropic.
+    // (MsgGrid::low), probe by probe and light by light ([probe × lights + light]). Empty when
+    // isotropic.
+    size_t lights = 0;
     std::vector<Vec3> lowFlux;
     std::vector<float> lowFluence;
     double seconds = 0;

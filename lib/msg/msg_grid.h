@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
@@ -20,17 +21,25 @@ namespace lg {
 
 struct MsgGrid {
     openvdb::Vec3SGrid::Ptr grid;  // uniform voxels of size h_MS, no translation; background 0
-    // With an anisotropic phase (else null), fitted by the probes on the same voxels, what
-    // MsgSampler::directional turns into the lookup's dependence on the view: the light arriving
-    // after at most MediumWalk::kLowOrders scatterings, as a share of the multiply scattered
-    // fluence (lowShare, in [0, 1]) and as its net flux over its fluence (lowFlux, F/φ: |F/φ| <= 1,
-    // world axes, F = ∫ L ω dω); and the same flux ratio of the light of higher orders (flux).
-    // Light of low orders is as peaked as the phase (Phase::lowOrderFactor), the rest is more
-    // diffuse (Phase::directionalFactor); one lobe for all the light left the cloud seen from the
-    // sun's side at g = 0.85 ×0.79 too dark (docs/trade.md). Files written before the split hold
+    // With an anisotropic phase (else null / empty), fitted by the probes on the same voxels, what
+    // MsgSampler::directional turns into the lookup's dependence on the view: for each light, its
+    // light arriving after at most MediumWalk::kLowOrders scatterings, as a share of the multiply
+    // scattered fluence (share, in [0, 1]) and as its net flux over its fluence (flux, F/φ:
+    // |F/φ| <= 1, world axes, F = ∫ L ω dω); and the same flux ratio of the rest, the higher
+    // orders (flux). Light of low orders is as peaked as the phase about its light's direction
+    // (Phase::lowOrderFactor), the rest is more diffuse (Phase::directionalFactor). One lobe for
+    // all the light left the cloud seen from the sun's side at g = 0.85 ×0.79 too dark, and one
+    // low-order lobe for two lights ×0.86 (docs/trade.md). Files written before the split hold
     // `flux` alone, the ratio of all the light, which is then read with that one lobe.
-    openvdb::Vec3SGrid::Ptr flux, lowFlux;
-    openvdb::FloatGrid::Ptr lowShare;
+    struct LowOrders {
+        openvdb::FloatGrid::Ptr share;
+        openvdb::Vec3SGrid::Ptr flux;
+    };
+    openvdb::Vec3SGrid::Ptr flux;
+    std::vector<LowOrders> low;  // by light
+    // The lights whose low orders are held apart, each with its own lobe: the first ones; the
+    // light of any others counts with the higher orders. Each costs two grids on the MSG's voxels.
+    static constexpr size_t kMaxLowOrderLights = 8;
 
     // The grid as a dense lattice over its active box and a voxel of zeros around it: the same
     // trilinear values without a tree walk or leaf-crossing stencils. Made on the first lookup
@@ -86,10 +95,9 @@ public:
         if (msg.grid().flux && !phase.isotropic()) {
             flux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().flux);
             phase_ = phase;
-            if (msg.grid().lowFlux && msg.grid().lowShare) {
-                lowFlux_ = std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*msg.grid().lowFlux);
-                lowShare_ = std::make_unique<TrilinearSampler<openvdb::FloatGrid>>(*msg.grid().lowShare);
-            }
+            for (const MsgGrid::LowOrders& low : msg.grid().low)
+                low_.push_back({std::make_unique<TrilinearSampler<openvdb::FloatGrid>>(*low.share),
+                                std::make_unique<TrilinearSampler<openvdb::Vec3SGrid>>(*low.flux)});
         }
     }
 
@@ -123,19 +131,21 @@ public:
         return flux_ ? isotropic * directional(world, view) : isotropic;
     }
     // That factor alone, for light scattered at `world` to travel along ω = −view (1 without the
-    // flux grid): the low orders' share of Phase::lowOrderFactor of their flux ratio there and the
-    // rest of Phase::directionalFactor of the higher orders'.
+    // flux grid): each light's low orders' share of Phase::lowOrderFactor of their flux ratio
+    // there, and the rest of Phase::directionalFactor of the higher orders'.
     float directional(const openvdb::Vec3d& world, const Vec3& view) const {
         if (!flux_) return 1.0f;
         const openvdb::Vec3d index = world * inverseVoxel_;
+        const auto towardsEye = [&](const openvdb::Vec3s& r) { return -(r.x() * view.x + r.y() * view.y + r.z() * view.z); };
         const openvdb::Vec3s r = flux_->sample(index);
-        const double along = -(r.x() * view.x + r.y() * view.y + r.z() * view.z);  // ω · F/φ
-        const double higher = phase_.directionalFactor(std::sqrt(double(r.lengthSqr())), along);
-        if (!lowFlux_) return float(higher);
-        const openvdb::Vec3s l = lowFlux_->sample(index);
-        const double lowAlong = -(l.x() * view.x + l.y() * view.y + l.z() * view.z);
-        const double share = std::clamp(double(lowShare_->sample(index)), 0.0, 1.0);
-        return float(share * phase_.lowOrderFactor(std::sqrt(double(l.lengthSqr())), lowAlong) + (1 - share) * higher);
+        double factor = 0, rest = 1;
+        for (const LowSamplers& low : low_) {
+            const double share = std::clamp(double(low.share->sample(index)), 0.0, rest);
+            const openvdb::Vec3s l = low.flux->sample(index);
+            factor += share * phase_.lowOrderFactor(std::sqrt(double(l.lengthSqr())), towardsEye(l));
+            rest -= share;
+        }
+        return float(factor + rest * phase_.directionalFactor(std::sqrt(double(r.lengthSqr())), towardsEye(r)));
     }
 
     Rgb lookup(const openvdb::Vec3d& world, MsgQuantity quantity) const {
@@ -212,8 +222,11 @@ private:
     float responseBelow_ = 0, responseAbove_ = 0;  // the response's first and last knots, as densities
     std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups
     Phase phase_;  // the scene's, with the flux grid
-    std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> lowFlux_;  // null: one lobe (older files)
-    std::unique_ptr<TrilinearSampler<openvdb::FloatGrid>> lowShare_;
+    struct LowSamplers {
+        std::unique_ptr<TrilinearSampler<openvdb::FloatGrid>> share;
+        std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux;
+    };
+    std::vector<LowSamplers> low_;  // by light; empty: one lobe (older files)
 };
 
 }  // namespace lg

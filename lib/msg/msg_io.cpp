@@ -37,12 +37,13 @@ DensityResponse parseResponse(const std::string& text, const std::string& path) 
 
 constexpr const char* kGridName = "ms";
 constexpr const char* kFluxGridName = "ms_flux";  // MsgGrid::flux, with an anisotropic phase
-constexpr const char* kLowFluxGridName = "ms_flux_low";     // MsgGrid::lowFlux, with it
-constexpr const char* kLowShareGridName = "ms_low_share";  // MsgGrid::lowShare, with it
+// MsgGrid::low[l], with it: "ms_low_share_<l>" and "ms_flux_low_<l>", l = 0, 1, ...
+std::string lowShareGridName(size_t l) { return "ms_low_share_" + std::to_string(l); }
+std::string lowFluxGridName(size_t l) { return "ms_flux_low_" + std::to_string(l); }
 constexpr const char* kEmissionGridName = "ms_emission";  // MsgFile::WithEmission
 constexpr const char* kFormatKey = "lightgraph_msg_format";
-// 2: the directional term in two parts (ms_flux_low, ms_low_share; ms_flux is then the higher
-// orders' alone). Isotropic MSGs are still written as 1, which every version reads.
+// 2: the directional term in parts (each light's ms_low_share_<l> and ms_flux_low_<l>; ms_flux is
+// then the higher orders' alone). Isotropic MSGs are still written as 1, which every version reads.
 constexpr int kFormatVersion = 2;
 constexpr const char* kUnrecordedWorkingSpace = "Linear Rec.709";  // the built-in config's
 
@@ -75,7 +76,7 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
     openvdb::initialize();
     auto grid = msg.grid().grid->deepCopy();
     grid->setName(kGridName);
-    grid->insertMeta(kFormatKey, openvdb::Int32Metadata(msg.grid().lowFlux ? kFormatVersion : 1));
+    grid->insertMeta(kFormatKey, openvdb::Int32Metadata(msg.grid().low.empty() ? 1 : kFormatVersion));
     grid->insertMeta("lightgraph_version", openvdb::StringMetadata(lg_version_string()));
     grid->insertMeta("lightgraph_parameters", openvdb::StringMetadata(msg.parameters));
     grid->insertMeta("lightgraph_volume", openvdb::StringMetadata(msg.scene().volume->description()));
@@ -105,12 +106,19 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
         grids.push_back(part);
     };
     named(msg.grid().flux, kFluxGridName);
-    named(msg.grid().lowFlux, kLowFluxGridName);
-    named(msg.grid().lowShare, kLowShareGridName);
+    for (size_t l = 0; l < msg.grid().low.size(); ++l) {
+        named(msg.grid().low[l].share, lowShareGridName(l).c_str());
+        named(msg.grid().low[l].flux, lowFluxGridName(l).c_str());
+    }
     if (contents != MsgFile::Msg) {
         // One file a host loads as a volume object: its density (and emission) with the ms grids.
         const VolumeGrids& volume = msg.scene().volume->grids();
-        for (const std::string name : {kGridName, kFluxGridName, kLowFluxGridName, kLowShareGridName, kEmissionGridName})
+        std::vector<std::string> names{kGridName, kFluxGridName, kEmissionGridName};
+        for (size_t l = 0; l < msg.grid().low.size(); ++l) {
+            names.push_back(lowShareGridName(l));
+            names.push_back(lowFluxGridName(l));
+        }
+        for (const std::string& name : names)
             if (volume.density->getName() == name || (volume.emission && volume.emission->getName() == name))
                 fail(Status::InvalidArgument, "the volume has a grid named '" + name + "' already");
         grids.push_back(volume.density);
@@ -158,9 +166,14 @@ void checkNodesWithinVolume(openvdb::io::File& file, const std::string& name, co
 
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
-    openvdb::GridBase::Ptr base, fluxBase, lowFluxBase, lowShareBase;
-    // before OpenVDB parses anything
-    const VdbLayout layout = checkVdbLayout(path, {kGridName, kFluxGridName, kLowFluxGridName, kLowShareGridName});
+    openvdb::GridBase::Ptr base, fluxBase;
+    std::vector<std::pair<openvdb::GridBase::Ptr, openvdb::GridBase::Ptr>> lowBases;  // share, flux by light
+    std::vector<std::string> names{kGridName, kFluxGridName};
+    for (size_t l = 0; l < MsgGrid::kMaxLowOrderLights; ++l) {
+        names.push_back(lowShareGridName(l));
+        names.push_back(lowFluxGridName(l));
+    }
+    const VdbLayout layout = checkVdbLayout(path, names);  // before OpenVDB parses anything
     try {
         openvdb::io::File file(path);
         file.open(false);
@@ -170,16 +183,22 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
             fail(Status::Format, "grid 'ms' in '" + path + "' is not a vec3s grid LightGraph can check");
         checkNodesWithinVolume(file, kGridName, layout, *scene->volume, path);
         base = file.readGrid(kGridName);
-        const auto optional = [&](const char* name) -> openvdb::GridBase::Ptr {
+        const auto optional = [&](const std::string& name) -> openvdb::GridBase::Ptr {
             if (!file.hasGrid(name)) return nullptr;
             if (!layout.checked(name))
-                fail(Status::Format, "grid '" + std::string(name) + "' in '" + path + "' is not a grid LightGraph can check");
+                fail(Status::Format, "grid '" + name + "' in '" + path + "' is not a grid LightGraph can check");
             checkNodesWithinVolume(file, name, layout, *scene->volume, path);
             return file.readGrid(name);
         };
         fluxBase = optional(kFluxGridName);
-        lowFluxBase = optional(kLowFluxGridName);
-        lowShareBase = optional(kLowShareGridName);
+        for (size_t l = 0; l < MsgGrid::kMaxLowOrderLights; ++l) {
+            auto share = optional(lowShareGridName(l)), flux = optional(lowFluxGridName(l));
+            if (!share && !flux) break;
+            if (!share || !flux || !fluxBase)
+                fail(Status::Format, "'" + path + "' has only part of the directional term (grids 'ms_flux', "
+                                     "'ms_low_share_<l>' and 'ms_flux_low_<l>' come together)");
+            lowBases.emplace_back(share, flux);
+        }
         file.close();
     } catch (const Error&) {
         throw;
@@ -218,33 +237,28 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     msgGrid->grid = grid;
     // The directional term's grids: on the 'ms' grid's voxels, flux ratios of length at most 1
     // and a share in [0, 1]; the low orders' two together, and only beside ms_flux.
-    const auto part = [&](const openvdb::GridBase::Ptr& base, const char* name, auto typed) {
+    const auto part = [&](const openvdb::GridBase::Ptr& base, const std::string& name, auto typed) {
         using GridT = typename decltype(typed)::element_type;
-        const std::string where = "grid '" + std::string(name) + "' in '" + path + "'";
+        const std::string where = "grid '" + name + "' in '" + path + "'";
         auto g = openvdb::gridPtrCast<GridT>(base);
         if (!g) fail(Status::Format, where + " is a " + base->valueType() + " grid, not " + openvdb::typeNameAsString<typename GridT::ValueType>());
         if (g->transform() != grid->transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
         return std::make_pair(g, where);
     };
-    if (fluxBase) {
-        for (const auto& [base, name] : {std::make_pair(fluxBase, kFluxGridName), std::make_pair(lowFluxBase, kLowFluxGridName)}) {
-            if (!base) continue;
-            const auto [flux, where] = part(base, name, openvdb::Vec3SGrid::Ptr());
-            for (auto it = flux->cbeginValueOn(); it; ++it)
-                if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
-                    fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
-            (name == kFluxGridName ? msgGrid->flux : msgGrid->lowFlux) = flux;
-        }
-        if (lowShareBase) {
-            const auto [share, where] = part(lowShareBase, kLowShareGridName, openvdb::FloatGrid::Ptr());
-            for (auto it = share->cbeginValueOn(); it; ++it)
-                if (!(*it >= 0 && *it <= 1)) fail(Status::Format, where + " has a value that is not a share (outside [0, 1])");
-            msgGrid->lowShare = share;
-        }
+    const auto checkFlux = [&](const openvdb::GridBase::Ptr& base, const std::string& name) {
+        const auto [flux, where] = part(base, name, openvdb::Vec3SGrid::Ptr());
+        for (auto it = flux->cbeginValueOn(); it; ++it)
+            if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
+                fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
+        return flux;
+    };
+    if (fluxBase) msgGrid->flux = checkFlux(fluxBase, kFluxGridName);
+    for (size_t l = 0; l < lowBases.size(); ++l) {
+        const auto [share, where] = part(lowBases[l].first, lowShareGridName(l), openvdb::FloatGrid::Ptr());
+        for (auto it = share->cbeginValueOn(); it; ++it)
+            if (!(*it >= 0 && *it <= 1)) fail(Status::Format, where + " has a value that is not a share (outside [0, 1])");
+        msgGrid->low.push_back({share, checkFlux(lowBases[l].second, lowFluxGridName(l))});
     }
-    if ((lowFluxBase || lowShareBase) && !(fluxBase && lowFluxBase && lowShareBase))
-        fail(Status::Format, "'" + path + "' has only part of the directional term (grids 'ms_flux', 'ms_flux_low' and "
-                                          "'ms_low_share' come together)");
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();

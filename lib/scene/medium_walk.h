@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "core/rng.h"
 #include "scene/light_cache.h"
@@ -61,6 +62,7 @@ public:
         sigmaMean_ = s.mean();
         grey_ = s.r == s.g && s.g == s.b;
         if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
+        byLight_.resize(scene.lights.size());
     }
 
     const IndexMap& map() const { return map_; }
@@ -69,8 +71,9 @@ public:
 
     // Σ_lights mean(value · T): the fluence of unscattered light at p; with `walk` (the direction
     // the walk arrived along, null for isotropic) each sample weighs by 4π p(toLight · walk): the
-    // light travels along −toLight and leaves p along −walk.
-    Rgb directFluence(const Vec3& p, RandomStream& rng, const Vec3* walk = nullptr) {
+    // light travels along −toLight and leaves p along −walk. `byLight` (may be null; one per
+    // light): each light's share of the sum.
+    Rgb directFluence(const Vec3& p, RandomStream& rng, const Vec3* walk = nullptr, Rgb* byLight = nullptr) {
         const openvdb::Vec3d index = map_.position(p);
         const double at[3] = {index.x(), index.y(), index.z()};
         const auto weight = [&](const Vec3& toLight) {
@@ -84,7 +87,9 @@ public:
             if (cache && walk && cache->kind == LightCache::Kind::Environment) cache = nullptr;
             if (cache) {
                 const Rgb cached = cache->incidentAt(*light, p, at, shading_.extinction);
-                sum += walk ? cached * weight(light->sample(p, 0, 0).toLight) : cached;
+                const Rgb value = walk ? cached * weight(light->sample(p, 0, 0).toLight) : cached;
+                sum += value;
+                if (byLight) byLight[l] = value;
                 continue;
             }
             const int samples = samplesPerLight_ > 0 ? samplesPerLight_ : light->samples();
@@ -98,6 +103,7 @@ public:
                 lightSum += walk ? value * weight(ls.toLight) : value;
             }
             sum += lightSum * (1.0f / float(samples));
+            if (byLight) byLight[l] = lightSum * (1.0f / float(samples));
         }
         return sum;
     }
@@ -115,12 +121,14 @@ public:
     // else uniformly, as the probes' fluence needs.
     // `firstDirection` (may be null) receives the walk's first direction: the estimate is that of
     // light arriving at x travelling against it (what the probes' flux estimate needs).
-    // `lowOrders` (may be null) receives the part of the estimate that the lights' light brings
-    // after at most kLowOrders scatterings (their next-event estimates at the walk's first
-    // kLowOrders collisions; emission not included).
+    // `lowOrders` (may be null; the first `lowOrderLights` lights', zeroed by the caller)
+    // receives the part of the estimate that each light's light brings after at most kLowOrders
+    // scatterings (its next-event estimates at the walk's first kLowOrders collisions; emission
+    // not included).
     template <typename Remainder>
     Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder,
-                const Vec3* view = nullptr, Vec3* firstDirection = nullptr, Rgb* lowOrders = nullptr) {
+                const Vec3* view = nullptr, Vec3* firstDirection = nullptr, Rgb* lowOrders = nullptr,
+                size_t lowOrderLights = 0) {
         Rgb beta(1.0f), sum;
         Vec3 p = x;
         const bool anisotropic = !shading_.phase.isotropic();
@@ -132,9 +140,12 @@ public:
             if (k > 1 && anisotropic) dir = scatter(dir, rng);
             else if (k > 1) dir = uniformSphereDirection(rng);
             if (!collide(p, dir, rng, beta, p, rho)) break;
-            const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr);
+            const bool low = lowOrders && k <= kLowOrders;
+            const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr, low ? byLight_.data() : nullptr);
             sum += beta * (shading_.albedo * direct + emitted(p, rho));
-            if (lowOrders && k <= kLowOrders) *lowOrders += beta * shading_.albedo * direct;
+            if (low)
+                for (size_t l = 0; l < std::min(byLight_.size(), lowOrderLights); ++l)
+                    lowOrders[l] += beta * shading_.albedo * byLight_[l];
             if (k == bounces) {
                 sum += beta * shading_.albedo * remainder(p, rho, dir);
                 break;
@@ -233,6 +244,7 @@ private:
     double step_;
     double sigmaMean_ = 0;
     bool grey_ = true;
+    std::vector<Rgb> byLight_;  // directFluence's shares for the low orders (one per light)
 };
 
 }  // namespace lg

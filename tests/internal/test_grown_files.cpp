@@ -98,7 +98,7 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     lg_msg* back = nullptr;
     LG_CHECK(lg_msg_read(ctx, forward, written.c_str(), &back));
     lg_msg_release(back);
-    for (const char* name : {"ms", "ms_flux", "ms_flux_low", "ms_low_share"}) {
+    for (const char* name : {"ms", "ms_flux", "ms_flux_low_0", "ms_low_share_0"}) {
         growGrid(written, grownMsg, name);
         back = nullptr;
         LG_EXPECT_ERROR(lg_msg_read(ctx, forward, grownMsg.c_str(), &back), LG_ERROR_FORMAT, "over the volume's bounds");
@@ -106,12 +106,12 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
                         (std::string("grid '") + name + "'").c_str());
         assert_null(back);
     }
-    // The low orders' share and flux come with ms_flux, and a share lies in [0, 1].
+    // A light's low orders' share and flux come together and with ms_flux, and a share lies in [0, 1].
     const std::string edited = std::string(test_tmp_dir()) + "/msg_edited.vdb";
-    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) { return g->getName() != "ms_low_share"; });
+    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) { return g->getName() != "ms_low_share_0"; });
     LG_EXPECT_ERROR(lg_msg_read(ctx, forward, edited.c_str(), &back), LG_ERROR_FORMAT, "come together");
     rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) {
-        if (auto share = openvdb::gridPtrCast<openvdb::FloatGrid>(g); share && g->getName() == "ms_low_share")
+        if (auto share = openvdb::gridPtrCast<openvdb::FloatGrid>(g); share && g->getName() == "ms_low_share_0")
             share->tree().beginValueOn().setValue(1.5f);
         return true;
     });

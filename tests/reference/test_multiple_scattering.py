@@ -66,11 +66,12 @@ def test_multiple_scattering_matches_the_path_traced_reference(name):
 @pytest.mark.parametrize("name", ["cloud_g85", "cloud_back_g85"])
 def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name):
     """The study's cloud at anisotropy 0.85, lit from the camera's side and from behind: the MSG's
-    directional term (MsgGrid::flux, lowFlux, lowShare) must keep the MS energy within 0.85-1.15
-    either way, as on the isotropic scenes (an isotropic lookup of the same fluence is x1.49 /
-    x0.43 at 160x90, bench/trade/held_out.py). Measured over graph and bake seeds 0-3
-    (bench/trade/anisotropic_seeds.py, 2026-12-18, night): energy 0.95-0.97 on cloud_g85 and
-    0.98-1.02 on cloud_back_g85; MS error 0.17 and 0.21-0.23, full 0.15 and 0.18-0.20.
+    directional term (MsgGrid::flux, low) must keep the MS energy within 0.85-1.15 either way, as
+    on the isotropic scenes (an isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90,
+    bench/trade/held_out.py). Measured over graph and bake seeds 0-3
+    (bench/trade/anisotropic_seeds.py, 2026-12-18, night, each light's low orders apart): energy
+    0.97-0.99 on cloud_g85 and 0.95-1.00 on cloud_back_g85; MS error 0.16 and 0.21-0.23, full 0.14
+    and 0.18-0.20.
     One von Mises-Fisher lobe for all the light (before the low orders were held apart) gave
     0.78-0.82 in energy from the sun's side and MS error 0.23-0.29, which these bounds refuse."""
     ref = reference(name)

@@ -79,7 +79,7 @@ def _output_path(obj) -> str:
     return os.path.join(directory, f"{bpy.path.clean_name(obj.name)}_lightgraph.vdb")
 
 
-def _wire_material(material, node, mean_cosine: float = 0.0) -> None:
+def _wire_material(material, node, mean_cosine: float = 0.0, low_order_lights: int = 0) -> None:
     """Emission Color = the baked grid ms_emission, our renderer's LG_MSG_EMISSION per unit length
     at the density's voxels (ms ⊙ scattering colour × ρ × clamp(max(ρ, ρ₀), 0, 1)^p × g(ρ) ×
     scale / 4π, with ρ = Density × grid value and g the bake's density response), and Emission
@@ -107,17 +107,18 @@ def _wire_material(material, node, mean_cosine: float = 0.0) -> None:
     if mean_cosine != 0:
         strength = add("ShaderNodeMath", "directional", operation="MULTIPLY")
         links.new(path.outputs["Is Camera Ray"], strength.inputs[0])
-        links.new(_lobe_nodes(add, links, mean_cosine), strength.inputs[1])
+        links.new(_lobe_nodes(add, links, mean_cosine, low_order_lights), strength.inputs[1])
         links.new(strength.outputs[0], node.inputs["Emission Strength"])
     else:
         links.new(path.outputs["Is Camera Ray"], node.inputs["Emission Strength"])
 
 
-def _lobe_nodes(add, links, mean_cosine: float):
+def _lobe_nodes(add, links, mean_cosine: float, lights: int):
     """MsgSampler::directional as nodes, with ω the direction to the eye (Geometry's Incoming,
-    into object space): s × 4π HG_a(c_l) + (1 − s) × vMF, s = ms_low_share, the light of low
-    orders of the phase's own shape — (1 − a²) / (1 + a² − 2 a c_l)^{3/2} with r_l = ms_flux_low,
-    c_l = ω·r_l/|r_l|, a = clamp(ḡ |r_l|, ±0.98) — and the higher orders' von Mises–Fisher lobe
+    into object space): Σ_l s_l × 4π HG_a(c_l) + (1 − Σ s_l) × vMF over the first `lights`
+    lights, s_l = ms_low_share_<l>, each light's light of low orders, of the phase's own shape —
+    (1 − a²) / (1 + a² − 2 a c_l)^{3/2} with r_l = ms_flux_low_<l>, c_l = ω·r_l/|r_l|,
+    a = clamp(ḡ |r_l|, ±0.98) — and the higher orders' von Mises–Fisher lobe
     2κ e^{κ(c − 1)} / (1 − e^{−2κ}) with r = ms_flux, c = sign(ḡ) ω·r/|r|, a = min(|ḡ| |r|,
     0.95) and κ = a (3 − a²)/(1 − a²). Without the grids (a skipped bake) every attribute reads 0
     and the factor is 1."""
@@ -165,18 +166,25 @@ def _lobe_nodes(add, links, mean_cosine: float):
     tail = math_node("1-e^-2κ", "SUBTRACT", 1.0, math_node("e^-2κ", "EXPONENT", math_node("-2κ", "MULTIPLY", kappa, -2.0)))
     higher = math_node("lobe", "DIVIDE", math_node("2κ e", "MULTIPLY", math_node("2κ", "MULTIPLY", kappa, 2.0), peak), tail)
 
-    low_cosine, low_length = flux_ratio("ms_flux_low")
-    b = math_node("low a", "MAXIMUM", math_node("low a cap", "MINIMUM",
-                                                math_node("g|r_l|", "MULTIPLY", low_length, mean_cosine), 0.98), -0.98)
-    b2 = math_node("low a²", "MULTIPLY", b, b)
-    base = math_node("1+a²-2ac", "SUBTRACT", math_node("1+a²", "ADD", b2, 1.0),
-                     math_node("2ac", "MULTIPLY", math_node("2a", "MULTIPLY", b, 2.0), low_cosine))
-    low = math_node("low lobe", "DIVIDE", math_node("1-a² low", "SUBTRACT", 1.0, b2),
-                    math_node("^1.5", "POWER", math_node("base floor", "MAXIMUM", base, 1e-6), 1.5))
-    share = add("ShaderNodeAttribute", "ms_low_share", attribute_name="ms_low_share", attribute_type="GEOMETRY")
-    return math_node("by share", "ADD", higher,
-                     math_node("s (low - lobe)", "MULTIPLY", share.outputs["Fac"],
-                               math_node("low - lobe", "SUBTRACT", low, higher)))
+    factor, rest = None, 1.0
+    for light in range(lights):
+        low_cosine, low_length = flux_ratio(f"ms_flux_low_{light}")
+        b = math_node(f"low a {light}", "MAXIMUM",
+                      math_node(f"low a cap {light}", "MINIMUM",
+                                math_node(f"g|r_l| {light}", "MULTIPLY", low_length, mean_cosine), 0.98), -0.98)
+        b2 = math_node(f"low a² {light}", "MULTIPLY", b, b)
+        base = math_node(f"1+a²-2ac {light}", "SUBTRACT", math_node(f"1+a² {light}", "ADD", b2, 1.0),
+                         math_node(f"2ac {light}", "MULTIPLY", math_node(f"2a {light}", "MULTIPLY", b, 2.0), low_cosine))
+        low = math_node(f"low lobe {light}", "DIVIDE", math_node(f"1-a² low {light}", "SUBTRACT", 1.0, b2),
+                        math_node(f"^1.5 {light}", "POWER", math_node(f"base floor {light}", "MAXIMUM", base, 1e-6), 1.5))
+        share = add("ShaderNodeAttribute", f"ms_low_share_{light}", attribute_name=f"ms_low_share_{light}",
+                    attribute_type="GEOMETRY").outputs["Fac"]
+        term = math_node(f"s low {light}", "MULTIPLY", share, low)
+        factor = term if factor is None else math_node(f"sum {light}", "ADD", factor, term)
+        rest = math_node(f"rest {light}", "SUBTRACT", rest, share)
+    if factor is None:
+        return higher
+    return math_node("by share", "ADD", factor, math_node("rest lobe", "MULTIPLY", rest, higher))
 
 
 def bake(context, obj) -> Dict[str, Any]:
@@ -227,7 +235,9 @@ def bake(context, obj) -> Dict[str, Any]:
     volume_data.render.precision = "FULL"
     # Without the bake's ms_flux grid (isotropic, or a skipped bake) the attribute reads zero and
     # the lobe is 1.
-    _wire_material(material, node, shading["anisotropy"])
+    # One low-order lobe per light the bake held apart: the file's ms_low_share_<l> grids.
+    low_order_lights = sum(1 for g in volume_data.grids if g.name.startswith("ms_low_share_"))
+    _wire_material(material, node, shading["anisotropy"], low_order_lights)
     context.scene.cycles.volume_bounces = 0  # Cycles: single scattering; LightGraph: the rest
     # Blender 5.0+: ray marching ("Biased") integrates the smooth baked emission along each camera
     # ray, where null-scattering tracking meets it only at random collisions. Against Cycles' own

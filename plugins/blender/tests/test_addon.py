@@ -129,6 +129,7 @@ def test_forward_scattering_wires_the_directional_lobe(registered, tmp_path):
     assert bpy.ops.lightgraph.bake() == {"FINISHED"}
     tree = obj.active_material.node_tree
     assert any(n.name == addon.NODE_PREFIX + "ms_flux" for n in tree.nodes)
+    assert any(n.name == addon.NODE_PREFIX + "ms_low_share_0" for n in tree.nodes)  # a low-order lobe per light
     baked = obj.data.lightgraph.baked_path
     volume = lg.Volume.open(baked, density_grid="density", emission_grid="")
     settings = obj.data.lightgraph
