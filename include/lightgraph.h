@@ -602,7 +602,8 @@ LG_API lg_status lg_scene_write_light_caches(lg_context* context, const lg_scene
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL; built for another density grid, other lights or
  *   another shadow medium, the message says which; above the context's memory limit);
  *   LG_ERROR_IO (cannot open); LG_ERROR_FORMAT (not such a file, corrupt, values out of range);
- *   LG_ERROR_UNSUPPORTED (a newer format). Since 0.5. */
+ *   LG_ERROR_UNSUPPORTED (a newer format; or an environment light's cache of format 1, from an
+ *   earlier sky gather). Since 0.5. */
 LG_API lg_status lg_scene_read_light_caches(lg_context* context, const lg_scene* scene, const char* path);
 
 /* ============================================================================================

@@ -21,7 +21,11 @@ namespace lg {
 
 namespace {
 
-constexpr int kFormatVersion = 1;
+// 2: environment caches swept direction by direction on the finer lattice (356f8b4). Format 1's
+// environment caches came from a coarser gather, up to 3% bright in thin smoke under a sky, and
+// are refused; its distant and point caches are the same as today's and still read.
+constexpr int kFormatVersion = 2;
+constexpr int kFirstSweptEnvironmentFormat = 2;
 constexpr const char* kFormatKey = "lightgraph_light_cache_format";
 
 std::string gridName(size_t light) { return "light_cache_" + std::to_string(light); }
@@ -152,8 +156,9 @@ std::shared_ptr<const LightCaches> LightCaches::read(const Context& context, con
         if (!m) fail(Status::Format, "'" + path + "' is not a LightGraph light-cache file (no '" + key + "')");
         return m->value();
     };
-    if (integer(kFormatKey) > kFormatVersion)
-        fail(Status::Unsupported, "'" + path + "' is light-cache format " + std::to_string(integer(kFormatKey)) +
+    const int format = integer(kFormatKey);
+    if (format > kFormatVersion)
+        fail(Status::Unsupported, "'" + path + "' is light-cache format " + std::to_string(format) +
                                       ", newer than this library reads (" + std::to_string(kFormatVersion) + ")");
     settings.enabled = true;
     settings.resolution = integer("lightgraph_shadow_cache_resolution");
@@ -181,6 +186,10 @@ std::shared_ptr<const LightCaches> LightCaches::read(const Context& context, con
     std::vector<Shape> shapes;
     for (size_t l = 0; l < count; ++l) {
         shapes.push_back(shapeOf(scene, settings, l));
+        if (shapes.back().kind == LightCache::Kind::Environment && format < kFirstSweptEnvironmentFormat)
+            fail(Status::Unsupported, "'" + path + "' holds an environment light cache of light-cache format " +
+                                          std::to_string(format) + ", from an earlier, coarser sky gather (rebuild "
+                                          "it: lg_scene_write_light_caches)");
         bytes += double(shapes.back().nodes()) *
                  (shapes.back().kind == LightCache::Kind::Environment ? sizeof(Rgb) : sizeof(float));
     }

@@ -1,8 +1,8 @@
 // Files LightGraph wrote (light caches, an MSG) rewritten with OpenVDB with one voxel far outside
 // what they cover, then read back: the grid is refused, naming its nodes, before OpenVDB reads
 // its values (what a reader allocates is bounded by the scene, not by the file); the files as
-// written still read. An MSG's directional grids are also refused apart or out of range. Public
-// API plus OpenVDB to rewrite the files.
+// written still read. An MSG's directional grids are also refused apart or out of range, and a
+// light-cache file's environment cache of format 1. Public API plus OpenVDB to rewrite the files.
 #include <openvdb/openvdb.h>
 
 extern "C" {
@@ -127,12 +127,65 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     lg_context_release(ctx);
 }
 
+// A light-cache file's format rewritten to 1: its environment cache (an earlier, coarser gather)
+// is refused; a file of format 1 with a distant light's cache alone still reads.
+void environment_caches_of_format_1_are_refused(void** state) {
+    (void)state;
+    lg_context* ctx = nullptr;
+    lg_volume* cloud = nullptr;
+    lg_light* lights[2] = {nullptr, nullptr};
+    lg_scene *both = nullptr, *sunOnly = nullptr;
+    LG_CHECK(lg_context_create(&ctx));
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_int(p, "resolution", 32));
+    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, 0.2));
+    LG_CHECK(lg_light_create(ctx, "distant", p, &lights[0]));
+    lg_params_destroy(p);
+    LG_CHECK(lg_light_create(ctx, "environment", nullptr, &lights[1]));
+    LG_CHECK(lg_scene_create(ctx, cloud, lights, 2, nullptr, &both));
+    LG_CHECK(lg_scene_create(ctx, cloud, lights, 1, nullptr, &sunOnly));
+    const std::string dir = test_tmp_dir();
+    const auto asFormat1 = [](const std::string& path, const std::string& out) {
+        openvdb::io::File in(path);
+        in.open();
+        openvdb::GridPtrVecPtr grids = in.getGrids();
+        openvdb::MetaMap::Ptr meta = in.getMetadata();
+        in.close();
+        meta->removeMeta("lightgraph_light_cache_format");
+        meta->insertMeta("lightgraph_light_cache_format", openvdb::Int32Metadata(1));
+        openvdb::io::File file(out);
+        file.write(*grids, *meta);
+        file.close();
+    };
+    for (lg_scene* scene : {both, sunOnly}) {
+        const std::string written = dir + "/caches_v2.vdb", old = dir + "/caches_v1.vdb";
+        LG_CHECK(lg_scene_write_light_caches(ctx, scene, nullptr, written.c_str()));
+        LG_CHECK(lg_scene_read_light_caches(ctx, scene, written.c_str()));
+        asFormat1(written, old);
+        if (scene == both)
+            LG_EXPECT_ERROR(lg_scene_read_light_caches(ctx, scene, old.c_str()), LG_ERROR_UNSUPPORTED,
+                            "environment light cache of light-cache format 1");
+        else
+            LG_CHECK(lg_scene_read_light_caches(ctx, scene, old.c_str()));
+    }
+    lg_scene_release(both);
+    lg_scene_release(sunOnly);
+    lg_light_release(lights[0]);
+    lg_light_release(lights[1]);
+    lg_volume_release(cloud);
+    lg_context_release(ctx);
+}
+
 }  // namespace
 
 int main(void) {
     openvdb::initialize();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(grids_larger_than_their_scene_are_refused_before_they_are_read),
+        cmocka_unit_test(environment_caches_of_format_1_are_refused),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
