@@ -109,7 +109,7 @@ public:
     }
 
     // The orders of scattering whose light the MSG's directional term takes to have the phase's
-    // own shape (MsgGrid::lowFlux): twice scattered light is still about as peaked as the phase.
+    // own shape (MsgGrid::low): twice scattered light is still about as peaked as the phase.
     static constexpr int kLowOrders = 2;
 
     // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
