@@ -162,6 +162,22 @@ void checkNodesWithinVolume(openvdb::io::File& file, const std::string& name, co
                                  std::to_string(most.internal) + ")");
 }
 
+// One of an MSG file's directional grids: of type GridT, on the 'ms' grid's voxels, every active
+// value `valid` (else the error says it `invalid`).
+template <typename GridT, typename Valid>
+typename GridT::Ptr directionalGrid(const openvdb::GridBase::Ptr& base, const std::string& name, const std::string& path,
+                                    const openvdb::Vec3SGrid& ms, Valid&& valid, const char* invalid) {
+    const std::string where = "grid '" + name + "' in '" + path + "'";
+    auto grid = openvdb::gridPtrCast<GridT>(base);
+    if (!grid)
+        fail(Status::Format, where + " is a " + base->valueType() + " grid, not " +
+                                 openvdb::typeNameAsString<typename GridT::ValueType>());
+    if (grid->transform() != ms.transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
+    for (auto it = grid->cbeginValueOn(); it; ++it)
+        if (!valid(*it)) fail(Status::Format, where + " has a value that " + invalid);
+    return grid;
+}
+
 }  // namespace
 
 std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
@@ -236,29 +252,15 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     auto msgGrid = std::make_unique<MsgGrid>();
     msgGrid->grid = grid;
     // The directional term's grids: on the 'ms' grid's voxels, flux ratios of length at most 1
-    // and a share in [0, 1]; the low orders' two together, and only beside ms_flux.
-    const auto part = [&](const openvdb::GridBase::Ptr& base, const std::string& name, auto typed) {
-        using GridT = typename decltype(typed)::element_type;
-        const std::string where = "grid '" + name + "' in '" + path + "'";
-        auto g = openvdb::gridPtrCast<GridT>(base);
-        if (!g) fail(Status::Format, where + " is a " + base->valueType() + " grid, not " + openvdb::typeNameAsString<typename GridT::ValueType>());
-        if (g->transform() != grid->transform()) fail(Status::Format, where + " does not share the 'ms' grid's voxels");
-        return std::make_pair(g, where);
-    };
-    const auto checkFlux = [&](const openvdb::GridBase::Ptr& base, const std::string& name) {
-        const auto [flux, where] = part(base, name, openvdb::Vec3SGrid::Ptr());
-        for (auto it = flux->cbeginValueOn(); it; ++it)
-            if (!((*it).lengthSqr() <= 1.0001f))  // F/φ: finite, of length at most 1
-                fail(Status::Format, where + " has a value that is not a flux ratio (|F/phi| > 1)");
-        return flux;
-    };
-    if (fluxBase) msgGrid->flux = checkFlux(fluxBase, kFluxGridName);
-    for (size_t l = 0; l < lowBases.size(); ++l) {
-        const auto [share, where] = part(lowBases[l].first, lowShareGridName(l), openvdb::FloatGrid::Ptr());
-        for (auto it = share->cbeginValueOn(); it; ++it)
-            if (!(*it >= 0 && *it <= 1)) fail(Status::Format, where + " has a value that is not a share (outside [0, 1])");
-        msgGrid->low.push_back({share, checkFlux(lowBases[l].second, lowFluxGridName(l))});
-    }
+    // and shares in [0, 1] (each light's two together, and only beside ms_flux: checked above).
+    const auto isRatio = [](const openvdb::Vec3s& r) { return r.lengthSqr() <= 1.0001f; };  // F/φ, finite
+    const char* notRatio = "is not a flux ratio (|F/phi| > 1)";
+    if (fluxBase) msgGrid->flux = directionalGrid<openvdb::Vec3SGrid>(fluxBase, kFluxGridName, path, *grid, isRatio, notRatio);
+    for (size_t l = 0; l < lowBases.size(); ++l)
+        msgGrid->low.push_back(
+            {directionalGrid<openvdb::FloatGrid>(lowBases[l].first, lowShareGridName(l), path, *grid,
+                                                 [](float v) { return v >= 0 && v <= 1; }, "is not a share (outside [0, 1])"),
+             directionalGrid<openvdb::Vec3SGrid>(lowBases[l].second, lowFluxGridName(l), path, *grid, isRatio, notRatio)});
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();

@@ -3,6 +3,8 @@
 // its values (what a reader allocates is bounded by the scene, not by the file); the files as
 // written still read. An MSG's directional grids are also refused apart or out of range, and a
 // light-cache file's environment cache of format 1. Public API plus OpenVDB to rewrite the files.
+#include <algorithm>
+
 #include <openvdb/openvdb.h>
 
 extern "C" {
@@ -11,43 +13,48 @@ extern "C" {
 
 namespace {
 
-// `path` rewritten to `grown` with one more voxel, far away, in grid `name`.
-void growGrid(const std::string& path, const std::string& grown, const std::string& name) {
+// `path` rewritten to `out` with `edit(grids, meta)` applied to its grids and file metadata
+// (it may drop grids).
+template <typename Edit>
+void rewrite(const std::string& path, const std::string& out, Edit&& edit) {
     openvdb::io::File in(path);
     in.open();
     openvdb::GridPtrVecPtr grids = in.getGrids();
     openvdb::MetaMap::Ptr meta = in.getMetadata();
     in.close();
-    bool found = false;
-    for (const openvdb::GridBase::Ptr& grid : *grids) {
-        if (grid->getName() != name) continue;
-        found = true;
-        const openvdb::Index64 leaves = grid->baseTree().leafCount();
-        if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) f->tree().setValue(openvdb::Coord(9000, 0, 0), 1.0f);
-        if (auto v = openvdb::gridPtrCast<openvdb::Vec3SGrid>(grid))
-            v->tree().setValue(openvdb::Coord(9000, 0, 0), openvdb::Vec3s(1.0f));
-        assert_true(grid->baseTree().leafCount() == leaves + 1);
-    }
-    assert_true(found);
-    openvdb::io::File out(grown);
-    out.write(*grids, *meta);
-    out.close();
+    edit(*grids, *meta);
+    openvdb::io::File file(out);
+    file.write(*grids, *meta);
+    file.close();
 }
 
-// `path` rewritten to `out` with `edit` applied to its grids (it may drop some).
-template <typename Edit>
-void rewriteGrids(const std::string& path, const std::string& out, Edit&& edit) {
-    openvdb::io::File in(path);
-    in.open();
-    openvdb::GridPtrVecPtr grids = in.getGrids();
-    openvdb::MetaMap::Ptr meta = in.getMetadata();
-    in.close();
-    openvdb::GridPtrVec kept;
-    for (const openvdb::GridBase::Ptr& grid : *grids)
-        if (edit(grid)) kept.push_back(grid);
-    openvdb::io::File file(out);
-    file.write(kept, *meta);
-    file.close();
+// `path` rewritten to `grown` with one more voxel, far away, in grid `name`.
+void growGrid(const std::string& path, const std::string& grown, const std::string& name) {
+    rewrite(path, grown, [&](openvdb::GridPtrVec& grids, openvdb::MetaMap&) {
+        bool found = false;
+        for (const openvdb::GridBase::Ptr& grid : grids) {
+            if (grid->getName() != name) continue;
+            found = true;
+            const openvdb::Index64 leaves = grid->baseTree().leafCount();
+            if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) f->tree().setValue(openvdb::Coord(9000, 0, 0), 1.0f);
+            if (auto v = openvdb::gridPtrCast<openvdb::Vec3SGrid>(grid))
+                v->tree().setValue(openvdb::Coord(9000, 0, 0), openvdb::Vec3s(1.0f));
+            assert_true(grid->baseTree().leafCount() == leaves + 1);
+        }
+        assert_true(found);
+    });
+}
+
+// The tests' medium and light: a 32³ procedural cloud and a sun.
+void cloudAndSun(lg_context* ctx, lg_volume** cloud, lg_light** sun) {
+    lg_params* p = test_params();
+    LG_CHECK(lg_params_set_int(p, "resolution", 32));
+    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, cloud));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, 0.2));
+    LG_CHECK(lg_light_create(ctx, "distant", p, sun));
+    lg_params_destroy(p);
 }
 
 void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state) {
@@ -57,14 +64,7 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     lg_light* sun = nullptr;
     lg_scene* scene = nullptr;
     LG_CHECK(lg_context_create(&ctx));
-    lg_params* p = test_params();
-    LG_CHECK(lg_params_set_int(p, "resolution", 32));
-    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
-    lg_params_destroy(p);
-    p = test_params();
-    LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, 0.2));
-    LG_CHECK(lg_light_create(ctx, "distant", p, &sun));
-    lg_params_destroy(p);
+    cloudAndSun(ctx, &cloud, &sun);
     LG_CHECK(lg_scene_create(ctx, cloud, &sun, 1, nullptr, &scene));
     const std::string path = std::string(test_tmp_dir()) + "/light_caches_written.vdb";
     const std::string grown = std::string(test_tmp_dir()) + "/light_caches_grown.vdb";
@@ -80,7 +80,7 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     lg_scene* forward = nullptr;
     lg_graph* graph = nullptr;
     lg_msg* msg = nullptr;
-    p = test_params();
+    lg_params* p = test_params();
     LG_CHECK(lg_params_set_float(p, "anisotropy", 0.6));
     LG_CHECK(lg_scene_create(ctx, cloud, &sun, 1, p, &forward));
     lg_params_destroy(p);
@@ -108,12 +108,15 @@ void grids_larger_than_their_scene_are_refused_before_they_are_read(void** state
     }
     // A light's low orders' share and flux come together and with ms_flux, and a share lies in [0, 1].
     const std::string edited = std::string(test_tmp_dir()) + "/msg_edited.vdb";
-    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) { return g->getName() != "ms_low_share_0"; });
+    rewrite(written, edited, [](openvdb::GridPtrVec& grids, openvdb::MetaMap&) {
+        grids.erase(std::remove_if(grids.begin(), grids.end(), [](const auto& g) { return g->getName() == "ms_low_share_0"; }),
+                    grids.end());
+    });
     LG_EXPECT_ERROR(lg_msg_read(ctx, forward, edited.c_str(), &back), LG_ERROR_FORMAT, "come together");
-    rewriteGrids(written, edited, [](const openvdb::GridBase::Ptr& g) {
-        if (auto share = openvdb::gridPtrCast<openvdb::FloatGrid>(g); share && g->getName() == "ms_low_share_0")
-            share->tree().beginValueOn().setValue(1.5f);
-        return true;
+    rewrite(written, edited, [](openvdb::GridPtrVec& grids, openvdb::MetaMap&) {
+        for (const openvdb::GridBase::Ptr& g : grids)
+            if (auto share = openvdb::gridPtrCast<openvdb::FloatGrid>(g); share && g->getName() == "ms_low_share_0")
+                share->tree().beginValueOn().setValue(1.5f);
     });
     LG_EXPECT_ERROR(lg_msg_read(ctx, forward, edited.c_str(), &back), LG_ERROR_FORMAT, "not a share");
     assert_null(back);
@@ -136,35 +139,20 @@ void environment_caches_of_format_1_are_refused(void** state) {
     lg_light* lights[2] = {nullptr, nullptr};
     lg_scene *both = nullptr, *sunOnly = nullptr;
     LG_CHECK(lg_context_create(&ctx));
-    lg_params* p = test_params();
-    LG_CHECK(lg_params_set_int(p, "resolution", 32));
-    LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &cloud));
-    lg_params_destroy(p);
-    p = test_params();
-    LG_CHECK(lg_params_set_float3(p, "direction", 0.3, -1, 0.2));
-    LG_CHECK(lg_light_create(ctx, "distant", p, &lights[0]));
-    lg_params_destroy(p);
+    cloudAndSun(ctx, &cloud, &lights[0]);
     LG_CHECK(lg_light_create(ctx, "environment", nullptr, &lights[1]));
     LG_CHECK(lg_scene_create(ctx, cloud, lights, 2, nullptr, &both));
     LG_CHECK(lg_scene_create(ctx, cloud, lights, 1, nullptr, &sunOnly));
     const std::string dir = test_tmp_dir();
-    const auto asFormat1 = [](const std::string& path, const std::string& out) {
-        openvdb::io::File in(path);
-        in.open();
-        openvdb::GridPtrVecPtr grids = in.getGrids();
-        openvdb::MetaMap::Ptr meta = in.getMetadata();
-        in.close();
-        meta->removeMeta("lightgraph_light_cache_format");
-        meta->insertMeta("lightgraph_light_cache_format", openvdb::Int32Metadata(1));
-        openvdb::io::File file(out);
-        file.write(*grids, *meta);
-        file.close();
+    const auto asFormat1 = [](openvdb::GridPtrVec&, openvdb::MetaMap& meta) {
+        meta.removeMeta("lightgraph_light_cache_format");
+        meta.insertMeta("lightgraph_light_cache_format", openvdb::Int32Metadata(1));
     };
     for (lg_scene* scene : {both, sunOnly}) {
         const std::string written = dir + "/caches_v2.vdb", old = dir + "/caches_v1.vdb";
         LG_CHECK(lg_scene_write_light_caches(ctx, scene, nullptr, written.c_str()));
         LG_CHECK(lg_scene_read_light_caches(ctx, scene, written.c_str()));
-        asFormat1(written, old);
+        rewrite(written, old, asFormat1);
         if (scene == both)
             LG_EXPECT_ERROR(lg_scene_read_light_caches(ctx, scene, old.c_str()), LG_ERROR_UNSUPPORTED,
                             "environment light cache of light-cache format 1");
