@@ -19,8 +19,9 @@ bake says of itself (lg_msg_quality). Scenes:
             behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
             plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2); held out:
             cloud_point_g9, plume_sky_g8, fire_two_lights_g7, cloud_close_g85 (those scenes at
-            g = 0.9 / 0.8 / 0.7 / 0.85), and fire_g7_sun / fire_g7_point (fire_two_lights_g7 under
-            each of its lights alone)
+            g = 0.9 / 0.8 / 0.7 / 0.85), fire_g7_sun / fire_g7_point (fire_two_lights_g7 under
+            each of its lights alone); held out later: thick_g8, cloud_dark_g85, plume_thin_g9,
+            fire_sun_g8 (those scenes at g = 0.8 / 0.85 / 0.9 / 0.8)
 
     .venv/bin/python bench/trade/held_out.py [--scenes cloud thick ...] [--set name=value ...] [--seeds N]
 
@@ -212,6 +213,11 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("plume_sky_g8", size(216, 288), with_phase(plume_sky, 0.8), 512, True),
         Case("fire_two_lights_g7", size(216, 288), with_phase(fire_two_lights, 0.7), 512, True),
         Case("cloud_close_g85", size(320, 180), with_phase(cloud_close, 0.85), 1024, True),
+        # Anisotropic scenes added 2026-12-23 before the higher orders' flux kernel was measured on any.
+        Case("thick_g8", size(320, 180), with_phase(scenes.thick, 0.8), 1024, True),
+        Case("cloud_dark_g85", size(320, 180), with_phase(cloud_dark, 0.85), 1024, True),
+        Case("plume_thin_g9", size(216, 288), with_phase(plume_thin, 0.9), 512, True),
+        Case("fire_sun_g8", size(216, 288), with_phase(fire_sun, 0.8), 512, True),
         # fire_two_lights_g7 under each of its lights alone (a diagnostic of the two together).
         Case("fire_g7_sun", size(216, 288), light_alone(with_phase(fire_two_lights, 0.7), 0), 512, True),
         Case("fire_g7_point", size(216, 288), light_alone(with_phase(fire_two_lights, 0.7), 1), 512, True),
