@@ -22,6 +22,7 @@ struct LightEntry {
     Rgb irradiance;  // fixedDirection: the light's value
     openvdb::Vec3d indexPerWorld;
     const LightCache* cache;  // null: shadow rays are marched
+    const EnvironmentLight* environment;  // the light, when it is one (sampled with the phase)
 };
 
 // 1 − e^{−τ} given e^{−τ}: by its series where the subtraction would lose digits, which is
@@ -86,7 +87,8 @@ struct Integrator::State {
         if (needs.lights) {
             for (size_t l = 0; l < s.lights.size(); ++l) {
                 const auto& light = s.lights[l];
-                LightEntry e{light.get(), light->samples(), false, {}, {}, {}, caches ? caches->of(l) : nullptr};
+                LightEntry e{light.get(), light->samples(), false, {}, {}, {}, caches ? caches->of(l) : nullptr,
+                             dynamic_cast<const EnvironmentLight*>(light.get())};
                 // The environment cache holds ∫ L T dω without direction: an anisotropic phase
                 // needs the sky's samples themselves (importance-sampled and marched, unbiased).
                 if (anisotropic && e.cache && e.cache->kind == LightCache::Kind::Environment) e.cache = nullptr;
@@ -127,6 +129,13 @@ struct Integrator::State {
             }
             Rgb lightSum;
             for (int s = 0; s < e.samples; ++s) {
+                if (anisotropic && e.environment) {  // the phase's weight is in the sample's value
+                    const float pick = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+                    const LightSample ls = sampleWithPhase(*e.environment, shading.phase, view, pick, u1, u2);
+                    if (!ls.value.isBlack())
+                        lightSum += ls.value * shadowTransmittance(index, map.direction(ls.toLight), ls.distance, rng);
+                    continue;
+                }
                 LightSample ls;
                 openvdb::Vec3d dir;
                 if (e.fixedDirection) {

@@ -146,4 +146,21 @@ LightSample EnvironmentLight::sample(Vec3, float u1, float u2) const {
     return {directionOf(u, v), inf, texel(col, row) * scale_ * float(1.0 / pdf)};
 }
 
+LightSample sampleWithPhase(const EnvironmentLight& sky, const Phase& phase, const Vec3& view, float pick, float u1,
+                            float u2) {
+    const double inf = std::numeric_limits<double>::infinity();
+    Vec3 toLight;
+    if (pick < 0.5f) {
+        const LightSample s = sky.sample(view, u1, u2);
+        if (s.value.isBlack()) return {s.toLight, inf, Rgb()};
+        toLight = s.toLight;
+    } else {
+        toLight = phase.sample(view, 2 * (double(pick) - 0.5), u1, u2);
+    }
+    const double p = phase.evaluate(dot(toLight, view));
+    const double mixture = 0.5 * (sky.pdf(toLight) + p);
+    if (!(mixture > 0)) return {toLight, inf, Rgb()};
+    return {toLight, inf, sky.radiance(toLight) * float(4 * kPi * p / mixture)};
+}
+
 }  // namespace lg

@@ -11,6 +11,7 @@
 
 #include "core/hash.h"
 #include "core/math.h"
+#include "scene/phase.h"
 
 namespace lg {
 
@@ -94,5 +95,14 @@ private:
     std::vector<double> rowCdf_, columnCdf_;  // (height+1), height*(width+1)
     std::vector<double> texelProbability_;    // width*height, sums to 1
 };
+
+// One sample of ∫ L(ω) 4π p(ω · view) dω from an environment light (value: that integrand over
+// the sample's density; distance infinite), for a phase p that is not isotropic: by one-sample
+// multiple importance sampling, the sky's own sampling or the phase's with chance ½ each (`pick`
+// chooses; u1, u2 as in sample), the balance heuristic's value L 4π p / (½ pdf_sky + ½ p). The
+// sky's sampling alone meets the narrow lobe of a forward phase by chance, in a few samples that
+// carry up to (1 + g) / (1 − g)² times the mean (190 at g = 0.9): speckled single scattering.
+LightSample sampleWithPhase(const EnvironmentLight& sky, const Phase& phase, const Vec3& view, float pick, float u1,
+                            float u2);
 
 }  // namespace lg

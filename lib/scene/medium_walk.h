@@ -63,6 +63,7 @@ public:
         grey_ = s.r == s.g && s.g == s.b;
         if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
         byLight_.resize(scene.lights.size());
+        for (const auto& light : scene.lights) environments_.push_back(dynamic_cast<const EnvironmentLight*>(light.get()));
     }
 
     const IndexMap& map() const { return map_; }
@@ -95,6 +96,14 @@ public:
             const int samples = samplesPerLight_ > 0 ? samplesPerLight_ : light->samples();
             Rgb lightSum;
             for (int s = 0; s < samples; ++s) {
+                if (walk && environments_[l]) {  // the phase's weight is in the sample's value
+                    const float pick = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+                    const LightSample ls = sampleWithPhase(*environments_[l], shading_.phase, *walk, pick, u1, u2);
+                    if (ls.value.isBlack()) continue;
+                    const auto r = shadows_.march(index, map_.direction(ls.toLight), ls.distance, rng);
+                    lightSum += ls.value * ShadowMarcher::transmittance(r, shading_.extinction);
+                    continue;
+                }
                 const float u1 = rng.uniform(), u2 = rng.uniform();
                 const LightSample ls = light->sample(p, u1, u2);
                 if (ls.value.isBlack()) continue;
@@ -245,6 +254,7 @@ private:
     double sigmaMean_ = 0;
     bool grey_ = true;
     std::vector<Rgb> byLight_;  // directFluence's shares for the low orders (one per light)
+    std::vector<const EnvironmentLight*> environments_;  // by light: the light when it is one, else null
 };
 
 }  // namespace lg

@@ -374,6 +374,52 @@ static void environment_light_without_shadows(void** state) {
     lg_volume_release(slab);
 }
 
+/* A constant sky seen through a slab without shadows, under a forward phase (g = 0.9): the phase
+ * integrates to 1 against it, so single scattering is the isotropic value 0.5 (1 - e^-1) 0.8 in
+ * every pixel. The sky's own samples alone (uniform here) meet the phase's lobe by chance and
+ * leave the pixels scattered by about half the mean; sampled with the phase as well, by ~7%. */
+static void anisotropic_sky_single_scattering_is_smooth(void** state) {
+    const double expected = 0.5 * (1 - exp(-1.0)) * 0.8;
+    const int side = 8;
+    lg_volume* slab = make_slab(1, 1);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(16);
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    lg_scene* scene = NULL;
+    test_image img = test_image_alloc(16, 16);
+    double sum = 0, squares = 0;
+    int x, y;
+    (void)state;
+    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
+    LG_CHECK(lg_params_set_int(p, "samples", 2));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", 0));
+    LG_CHECK(lg_params_set_float(p, "anisotropy", 0.9));
+    LG_CHECK(lg_scene_create(ctx, slab, &sky, 1, p, &scene));
+    lg_params_destroy(p);
+    test_render(ctx, scene, camera, params, &img);
+    for (y = 8 - side / 2; y < 8 + side / 2; ++y)
+        for (x = 8 - side / 2; x < 8 + side / 2; ++x) {
+            const double v = img.single[((size_t)y * 16 + x) * 3];
+            sum += v;
+            squares += (v - expected) * (v - expected);
+        }
+    assert_close(sum / (side * side), expected, 0.02, "mean single scattering of the sky at g = 0.9");
+    if (!(sqrt(squares / (side * side)) / expected < 0.15))
+        fail_msg("pixels scattered by %.3f of the mean about it", sqrt(squares / (side * side)) / expected);
+    test_image_free(&img);
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
 /* Single scattering at the centre of `volume` under a constant sky (radiance 0.8, 16 samples),
  * seen from above: values[0] through the environment cache, values[1] by exact shadow rays of
  * `shadow_step` voxels and fixed camera steps of at most `exact_step_max`. */
@@ -472,6 +518,7 @@ int main(void) {
         cmocka_unit_test(anisotropy_is_validated),
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
         cmocka_unit_test(environment_light_without_shadows),
+        cmocka_unit_test(anisotropic_sky_single_scattering_is_smooth),
         cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),
         cmocka_unit_test(environment_cache_resolves_a_thin_sheet),
         cmocka_unit_test(channels_are_independent),
