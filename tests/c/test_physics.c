@@ -312,6 +312,65 @@ static void point_light_falls_off_with_inverse_square(void** state) {
 
 /* Without shadowing (shadow_density_scale 0), an environment of radiance L(w) gives single
  * scattering albedo * (1 - e^{-tau}) * (1 / 4 pi) * integral of L over the sphere. */
+/* The tests' lat-long sky map (ENVMAP_W x ENVMAP_H): a gradient down the rows and a hot spot
+ * (40) at texel (5, 4). */
+enum { ENVMAP_W = 32, ENVMAP_H = 16 };
+static float envmap_texel(int x, int y) { return 0.2f + 0.05f * (float)y + (x == 5 && y == 4 ? 40.0f : 0.0f); }
+
+/* Writes the map as an EXR in the test directory; its path in `path`. */
+static void write_envmap(char* path, size_t size) {
+    float* map = (float*)calloc((size_t)ENVMAP_W * ENVMAP_H * 4, sizeof(float));
+    lg_aov_buffer buffer;
+    int x, y;
+    assert_non_null(map);
+    for (y = 0; y < ENVMAP_H; ++y)
+        for (x = 0; x < ENVMAP_W; ++x) {
+            float* px = &map[((size_t)y * ENVMAP_W + x) * 4];
+            px[0] = px[1] = px[2] = envmap_texel(x, y);
+            px[3] = 1;
+        }
+    buffer.aov = LG_AOV_BEAUTY;
+    buffer.reserved = 0;
+    buffer.data = map;
+    buffer.pixel_stride = 4;
+    buffer.row_stride = 4 * ENVMAP_W;
+    snprintf(path, size, "%s/lg_test_envmap.exr", test_tmp_dir());
+    LG_CHECK(lg_image_write(ctx, path, ENVMAP_W, ENVMAP_H, &buffer, 1, NULL));
+    free(map);
+}
+
+/* ∫ L(w) weight(w) dw over the map (w towards the sky, world axes: row 0 at +Y, u = 0 towards +X,
+ * u = 0.25 towards +Z): exact per texel without a weight, else by 16 x 16 points per texel. */
+static double envmap_integral(double (*weight)(const double w[3], const void* data), const void* data) {
+    const int n = 16;
+    double sum = 0;
+    int x, y, i, j;
+    for (y = 0; y < ENVMAP_H; ++y)
+        for (x = 0; x < ENVMAP_W; ++x) {
+            double texel = 0;
+            if (!weight) {
+                texel = (2 * PI / ENVMAP_W) * (cos(PI * y / ENVMAP_H) - cos(PI * (y + 1) / ENVMAP_H));
+            } else {
+                for (j = 0; j < n; ++j)
+                    for (i = 0; i < n; ++i) {
+                        const double u = (x + (i + 0.5) / n) / ENVMAP_W, v = (y + (j + 0.5) / n) / ENVMAP_H;
+                        const double phi = 2 * PI * u, theta = PI * v;
+                        const double w[3] = {cos(phi) * sin(theta), cos(theta), sin(phi) * sin(theta)};
+                        texel += weight(w, data) * (2 * PI / ENVMAP_W / n) * (PI / ENVMAP_H / n) * sin(theta);
+                    }
+            }
+            sum += envmap_texel(x, y) * texel;
+        }
+    return sum;
+}
+
+/* Two HG lobes (0.8 forward, -0.6 back, weight 0.3) of light arriving from w and scattered up
+ * towards a camera looking down -Z: cos = w . (0, 0, -1). */
+static double two_lobe_towards_top_camera(const double w[3], const void* data) {
+    (void)data;
+    return 0.7 * henyey_greenstein(0.8, -w[2]) + 0.3 * henyey_greenstein(-0.6, -w[2]);
+}
+
 static void environment_light_without_shadows(void** state) {
     (void)state;
     lg_volume* slab = make_slab(1, 1);
@@ -334,29 +393,9 @@ static void environment_light_without_shadows(void** state) {
 
     /* A lat-long map with a gradient and a hot spot, importance-sampled with its pdf. */
     {
-        const int w = 32, hgt = 16;
-        float* map = (float*)calloc((size_t)w * hgt * 4, sizeof(float));
         char path[512];
-        double integral = 0;
-        int x, y;
-        lg_aov_buffer buffer;
-        assert_non_null(map);
-        for (y = 0; y < hgt; ++y)
-            for (x = 0; x < w; ++x) {
-                float v = 0.2f + 0.05f * (float)y + (x == 5 && y == 4 ? 40.0f : 0.0f);
-                float* px = &map[((size_t)y * w + x) * 4];
-                px[0] = px[1] = px[2] = v;
-                px[3] = 1;
-                integral += v * (2 * PI / w) * (cos(PI * y / hgt) - cos(PI * (y + 1) / hgt));
-            }
-        buffer.aov = LG_AOV_BEAUTY;
-        buffer.reserved = 0;
-        buffer.data = map;
-        buffer.pixel_stride = 4;
-        buffer.row_stride = 4 * w;
-        snprintf(path, sizeof path, "%s/lg_test_envmap.exr", test_tmp_dir());
-        LG_CHECK(lg_image_write(ctx, path, w, hgt, &buffer, 1, NULL));
-        free(map);
+        const double integral = envmap_integral(NULL, NULL);
+        write_envmap(path, sizeof path);
 
         p = test_params();
         LG_CHECK(lg_params_set_string(p, "map", path));
@@ -413,6 +452,43 @@ static void anisotropic_sky_single_scattering_is_smooth(void** state) {
     if (!(sqrt(squares / (side * side)) / expected < 0.15))
         fail_msg("pixels scattered by %.3f of the mean about it", sqrt(squares / (side * side)) / expected);
     test_image_free(&img);
+    lg_scene_release(scene);
+    lg_light_release(sky);
+    lg_params_destroy(params);
+    lg_camera_release(camera);
+    lg_volume_release(slab);
+}
+
+/* The map above, seen through a slab without shadows under a two-lobe phase: single scattering
+ * is 0.5 (1 - e^-1) ∫ L p dw, by quadrature of the map; the sky's samples and the phase's
+ * (multiple importance sampling) must add up to it whichever draws which direction. */
+static void anisotropic_sky_map_single_scattering(void** state) {
+    lg_volume* slab = make_slab(1, 1);
+    lg_camera* camera = make_top_camera();
+    lg_params* params = fine_render_params(16);
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    lg_scene* scene = NULL;
+    char path[512];
+    double single;
+    (void)state;
+    write_envmap(path, sizeof path);
+    LG_CHECK(lg_params_set_string(p, "map", path));
+    LG_CHECK(lg_params_set_int(p, "samples", 16));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    lg_params_destroy(p);
+    p = test_params();
+    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", 0));
+    LG_CHECK(lg_params_set_float(p, "anisotropy", 0.8));
+    LG_CHECK(lg_params_set_float(p, "anisotropy_back", -0.6));
+    LG_CHECK(lg_params_set_float(p, "anisotropy_back_weight", 0.3));
+    LG_CHECK(lg_scene_create(ctx, slab, &sky, 1, p, &scene));
+    lg_params_destroy(p);
+    render_centre(scene, camera, params, &single, NULL);
+    assert_close(single, 0.5 * (1 - exp(-1.0)) * envmap_integral(two_lobe_towards_top_camera, NULL), 0.02,
+                 "sky map under a two-lobe phase");
     lg_scene_release(scene);
     lg_light_release(sky);
     lg_params_destroy(params);
@@ -519,6 +595,7 @@ int main(void) {
         cmocka_unit_test(point_light_falls_off_with_inverse_square),
         cmocka_unit_test(environment_light_without_shadows),
         cmocka_unit_test(anisotropic_sky_single_scattering_is_smooth),
+        cmocka_unit_test(anisotropic_sky_map_single_scattering),
         cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),
         cmocka_unit_test(environment_cache_resolves_a_thin_sheet),
         cmocka_unit_test(channels_are_independent),
