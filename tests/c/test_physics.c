@@ -413,6 +413,35 @@ static void environment_light_without_shadows(void** state) {
     lg_volume_release(slab);
 }
 
+/* The slab lit by `sky` alone, without shadows (T = 1 towards the sky), albedo 0.5 and σ_t 1,
+ * under the phase of lobes g1 and g2 (g2's weight w2). */
+static lg_scene* make_unshadowed_sky_scene(lg_volume* slab, lg_light* sky, double g1, double g2, double w2) {
+    lg_params* p = test_params();
+    lg_scene* scene = NULL;
+    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
+    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", 0));
+    LG_CHECK(lg_params_set_float(p, "anisotropy", g1));
+    LG_CHECK(lg_params_set_float(p, "anisotropy_back", g2));
+    LG_CHECK(lg_params_set_float(p, "anisotropy_back_weight", w2));
+    LG_CHECK(lg_scene_create(ctx, slab, &sky, 1, p, &scene));
+    lg_params_destroy(p);
+    return scene;
+}
+
+/* An environment light of `samples` samples: the map at `path`, or without one a constant
+ * radiance 0.8. */
+static lg_light* make_sky(const char* path, int samples) {
+    lg_params* p = test_params();
+    lg_light* sky = NULL;
+    if (path) LG_CHECK(lg_params_set_string(p, "map", path));
+    else LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
+    LG_CHECK(lg_params_set_int(p, "samples", samples));
+    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
+    lg_params_destroy(p);
+    return sky;
+}
+
 /* A constant sky seen through a slab without shadows, under a forward phase (g = 0.9): the phase
  * integrates to 1 against it, so single scattering is the isotropic value 0.5 (1 - e^-1) 0.8 in
  * every pixel. The sky's own samples alone (uniform here) meet the phase's lobe by chance and
@@ -423,24 +452,12 @@ static void anisotropic_sky_single_scattering_is_smooth(void** state) {
     lg_volume* slab = make_slab(1, 1);
     lg_camera* camera = make_top_camera();
     lg_params* params = fine_render_params(16);
-    lg_params* p = test_params();
-    lg_light* sky = NULL;
-    lg_scene* scene = NULL;
+    lg_light* sky = make_sky(NULL, 2);
+    lg_scene* scene = make_unshadowed_sky_scene(slab, sky, 0.9, 0, 0);
     test_image img = test_image_alloc(16, 16);
     double sum = 0, squares = 0;
     int x, y;
     (void)state;
-    LG_CHECK(lg_params_set_float(p, "intensity", 0.8));
-    LG_CHECK(lg_params_set_int(p, "samples", 2));
-    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
-    lg_params_destroy(p);
-    p = test_params();
-    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
-    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
-    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", 0));
-    LG_CHECK(lg_params_set_float(p, "anisotropy", 0.9));
-    LG_CHECK(lg_scene_create(ctx, slab, &sky, 1, p, &scene));
-    lg_params_destroy(p);
     test_render(ctx, scene, camera, params, &img);
     for (y = 8 - side / 2; y < 8 + side / 2; ++y)
         for (x = 8 - side / 2; x < 8 + side / 2; ++x) {
@@ -466,26 +483,14 @@ static void anisotropic_sky_map_single_scattering(void** state) {
     lg_volume* slab = make_slab(1, 1);
     lg_camera* camera = make_top_camera();
     lg_params* params = fine_render_params(16);
-    lg_params* p = test_params();
-    lg_light* sky = NULL;
-    lg_scene* scene = NULL;
     char path[512];
+    lg_light* sky;
+    lg_scene* scene;
     double single;
     (void)state;
     write_envmap(path, sizeof path);
-    LG_CHECK(lg_params_set_string(p, "map", path));
-    LG_CHECK(lg_params_set_int(p, "samples", 16));
-    LG_CHECK(lg_light_create(ctx, "environment", p, &sky));
-    lg_params_destroy(p);
-    p = test_params();
-    LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
-    LG_CHECK(lg_params_set_float3(p, "scattering", 0.5, 0.5, 0.5));
-    LG_CHECK(lg_params_set_float(p, "shadow_density_scale", 0));
-    LG_CHECK(lg_params_set_float(p, "anisotropy", 0.8));
-    LG_CHECK(lg_params_set_float(p, "anisotropy_back", -0.6));
-    LG_CHECK(lg_params_set_float(p, "anisotropy_back_weight", 0.3));
-    LG_CHECK(lg_scene_create(ctx, slab, &sky, 1, p, &scene));
-    lg_params_destroy(p);
+    sky = make_sky(path, 16);
+    scene = make_unshadowed_sky_scene(slab, sky, 0.8, -0.6, 0.3);
     render_centre(scene, camera, params, &single, NULL);
     assert_close(single, 0.5 * (1 - exp(-1.0)) * envmap_integral(two_lobe_towards_top_camera, NULL), 0.02,
                  "sky map under a two-lobe phase");
