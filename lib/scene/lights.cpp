@@ -151,7 +151,7 @@ LightSample sampleWithPhase(const EnvironmentLight& sky, const Phase& phase, con
     const double inf = std::numeric_limits<double>::infinity();
     Vec3 toLight;
     if (pick < 0.5f) {
-        const LightSample s = sky.sample(view, u1, u2);
+        const LightSample s = sky.sample(Vec3(), u1, u2);  // a sky's samples do not depend on the point
         if (s.value.isBlack()) return {s.toLight, inf, Rgb()};
         toLight = s.toLight;
     } else {
