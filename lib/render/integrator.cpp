@@ -90,7 +90,7 @@ struct Integrator::State {
                 LightEntry e{light.get(), light->samples(), false, {}, {}, {}, caches ? caches->of(l) : nullptr,
                              dynamic_cast<const EnvironmentLight*>(light.get())};
                 // The environment cache holds ∫ L T dω without direction: an anisotropic phase
-                // needs the sky's samples themselves (importance-sampled and marched, unbiased).
+                // needs the sky's samples themselves (drawn with the phase too, and marched).
                 if (anisotropic && e.cache && e.cache->kind == LightCache::Kind::Environment) e.cache = nullptr;
                 if (dynamic_cast<const DistantLight*>(light.get())) {
                     e.fixedDirection = true;
