@@ -100,7 +100,7 @@ public:
           walk_(scene, settings.step, settings.cutoff, nullptr, kShadowRaysPerLight), extinction_(scene.shading.extinction),
           minExtinction_(std::min({extinction_.r, extinction_.g, extinction_.b})),
           densityMax_(walk_.medium()(densityMax)),
-          lowOrders_(std::min(scene.lights.size(), MsgGrid::kMaxLowOrderLights)) {}
+          lowOrders_(std::min(scene.lights.size(), MsgGrid::kMaxLowOrderLights)), lowFlux_(lowOrders_.size()) {}
 
     // A position drawn in proportion to the medium's density, or with visibility weighting to
     // density times the mean transmittance to outside (how likely a camera anywhere sees the
@@ -113,21 +113,20 @@ public:
     Rgb directFluence(const Vec3& p, RandomStream& rng) { return walk_.directFluence(p, rng); }
 
     // One unbiased estimate of the multiply scattered fluence at x (the walk ends by roulette),
-    // and in `flux` that of its net flux, luminance only: the fluence arrives travelling against
-    // the walk's first direction ω, so the flux estimate is −ω times its luminance. `low` and
+    // and in `flux` that of its net flux, luminance only (MediumWalk::fluence). `low` and
     // `lowFlux` (one per light) add the same two of each light's light scattered at most
     // MediumWalk::kLowOrders times, halved (the probe's two walks are averaged).
     // Both null when the phase is isotropic.
     Rgb walk(const Vec3& x, RandomStream& rng, Vec3& flux, float* low, Vec3* lowFlux) {
-        Vec3 first;
         std::fill(lowOrders_.begin(), lowOrders_.end(), Rgb());
+        std::fill(lowFlux_.begin(), lowFlux_.end(), Vec3());
+        flux = Vec3();
         const Rgb phi = walk_.fluence(x, 0, settings_.maxBounces, rng, [](const Vec3&, float, const Vec3&) { return Rgb(); },
-                                      nullptr, &first, low ? lowOrders_.data() : nullptr, lowOrders_.size());
-        flux = first * -double(phi.luminance());
+                                      nullptr, &flux, low ? lowOrders_.data() : nullptr, low ? lowFlux_.data() : nullptr,
+                                      lowOrders_.size());
         for (size_t l = 0; low && l < lowOrders_.size(); ++l) {
-            const float luminance = lowOrders_[l].luminance();
-            low[l] += 0.5f * luminance;
-            lowFlux[l] = lowFlux[l] + first * (-0.5 * double(luminance));
+            low[l] += 0.5f * lowOrders_[l].luminance();
+            lowFlux[l] = lowFlux[l] + lowFlux_[l] * 0.5;
         }
         return phi;
     }
@@ -178,7 +177,8 @@ private:
     Rgb extinction_;
     double minExtinction_;
     float densityMax_;
-    std::vector<Rgb> lowOrders_;  // one walk's, by light
+    std::vector<Rgb> lowOrders_;  // one walk's fluence and flux, by light
+    std::vector<Vec3> lowFlux_;
 };
 
 // The correction from kernel sums of the probes' fluence F and of the lookup G around a point:

@@ -9,7 +9,9 @@
 // β_k (α φ_d(y_k) + 4π j(y_k)/σ_t(y_k)) and β_{k+1} = α β_k: exactly the fluence that the
 // renderer's multiple-scattering term weighs by α/(4π) at x. With an anisotropic phase each
 // light sample of φ_d weighs by 4π p(θ) for the walk's direction and the next direction is drawn
-// from p (so β is unchanged); the walk's directions are opposite to the light's travel.
+// from p (so β is unchanged); the walk's directions are opposite to the light's travel. A peaked
+// phase makes that weight heavy-tailed for point and distant lights, so their next-event
+// estimate at each collision comes from a direction of its own (see guidedDirect).
 #pragma once
 
 #include <algorithm>
@@ -63,7 +65,11 @@ public:
         grey_ = s.r == s.g && s.g == s.b;
         if (scene.emits()) emission_ = std::make_unique<GridSampler>(*scene.volume->grids().emission);
         byLight_.resize(scene.lights.size());
-        for (const auto& light : scene.lights) environments_.push_back(dynamic_cast<const EnvironmentLight*>(light.get()));
+        for (const auto& light : scene.lights) {
+            environments_.push_back(dynamic_cast<const EnvironmentLight*>(light.get()));
+            if (!environments_.back() && !light->isBlack()) guides_.push_back(light.get());
+        }
+        guided_ = !shading_.phase.isotropic() && !guides_.empty();
     }
 
     const IndexMap& map() const { return map_; }
@@ -73,8 +79,10 @@ public:
     // Σ_lights mean(value · T): the fluence of unscattered light at p; with `walk` (the direction
     // the walk arrived along, null for isotropic) each sample weighs by 4π p(toLight · walk): the
     // light travels along −toLight and leaves p along −walk. `byLight` (may be null; one per
-    // light): each light's share of the sum.
-    Rgb directFluence(const Vec3& p, RandomStream& rng, const Vec3* walk = nullptr, Rgb* byLight = nullptr) {
+    // light): each light's share of the sum. `lights`: which lights count (the others add 0).
+    enum class Lights { All, Delta, Environment };
+    Rgb directFluence(const Vec3& p, RandomStream& rng, const Vec3* walk = nullptr, Rgb* byLight = nullptr,
+                      Lights lights = Lights::All) {
         const openvdb::Vec3d index = map_.position(p);
         const double at[3] = {index.x(), index.y(), index.z()};
         const auto weight = [&](const Vec3& toLight) {
@@ -83,6 +91,10 @@ public:
         Rgb sum;
         for (size_t l = 0; l < scene_.lights.size(); ++l) {
             const auto& light = scene_.lights[l];
+            if (lights != Lights::All && (lights == Lights::Environment) != (environments_[l] != nullptr)) {
+                if (byLight) byLight[l] = Rgb();
+                continue;
+            }
             const LightCache* cache = caches_ ? caches_->of(l) : nullptr;
             // The environment cache has no direction to weigh: sample the sky instead.
             if (cache && walk && cache->kind == LightCache::Kind::Environment) cache = nullptr;
@@ -124,39 +136,67 @@ public:
     // One estimate of the multiply scattered fluence at x. With bounces = 0 the walk ends by
     // roulette (or after maxBounces collisions); with bounces = b > 0 it ends at the b-th
     // collision y_b and adds β_b α remainder(y_b, ρ, ω_b), `remainder` standing for the multiply
-    // scattered fluence there as seen from the walk arriving along ω_b (the MSG). `view` (may be null): the direction
-    // of a camera ray that scatters the result at x; with an anisotropic phase the first direction
-    // is then drawn from the phase around it (the estimate stays a fluence for α/(4π) to weigh),
-    // else uniformly, as the probes' fluence needs.
-    // `firstDirection` (may be null) receives the walk's first direction: the estimate is that of
-    // light arriving at x travelling against it (what the probes' flux estimate needs).
-    // `lowOrders` (may be null; the first `lowOrderLights` lights', zeroed by the caller)
-    // receives the part of the estimate that each light's light brings after at most kLowOrders
-    // scatterings (its next-event estimates at the walk's first kLowOrders collisions; emission
-    // not included).
+    // scattered fluence there as seen from the walk arriving along ω_b (the MSG). `view` (may be
+    // null): the direction of a camera ray that scatters the result at x; with an anisotropic
+    // phase the first direction is then drawn from the phase around it (the estimate stays a
+    // fluence for α/(4π) to weigh), else uniformly, as the probes' fluence needs.
+    // `flux` (may be null) receives the estimate's net flux F = ∫ L ω' dω' (luminance): each part
+    // of it is light arriving at x against the first direction of its own path.
+    // `lowOrders` and `lowFlux` (may be null; the first `lowOrderLights` lights', zeroed by the
+    // caller) receive the same two of the part of the estimate that each light's light brings
+    // after at most kLowOrders scatterings (its next-event estimates at the walk's first
+    // kLowOrders collisions; emission not included).
     template <typename Remainder>
     Rgb fluence(const Vec3& x, int bounces, int maxBounces, RandomStream& rng, Remainder&& remainder,
-                const Vec3* view = nullptr, Vec3* firstDirection = nullptr, Rgb* lowOrders = nullptr,
+                const Vec3* view = nullptr, Vec3* flux = nullptr, Rgb* lowOrders = nullptr, Vec3* lowFlux = nullptr,
                 size_t lowOrderLights = 0) {
         Rgb beta(1.0f), sum;
         Vec3 p = x;
         const bool anisotropic = !shading_.phase.isotropic();
         Vec3 dir = anisotropic && view ? scatter(*view, rng) : uniformSphereDirection(rng);
-        if (firstDirection) *firstDirection = dir;
+        const Vec3 first = dir;
         const int limit = bounces > 0 ? bounces : maxBounces;
+        // Adds `value` (light arriving against `arrival`) and, at low orders, weight × each
+        // light's share in byLight_.
+        const auto add = [&](const Rgb& value, const Vec3& arrival, const Rgb* lowWeight) {
+            sum += value;
+            if (flux) *flux = *flux - arrival * double(value.luminance());
+            if (!lowWeight) return;
+            for (size_t l = 0; l < std::min(byLight_.size(), lowOrderLights); ++l) {
+                const Rgb share = *lowWeight * shading_.albedo * byLight_[l];
+                lowOrders[l] += share;
+                if (lowFlux) lowFlux[l] = lowFlux[l] - arrival * double(share.luminance());
+            }
+        };
+        Vec3 from = view ? *view : Vec3();  // what the walk's own density is about,
+        bool uniform = !view;                // or none: the first direction is uniform
         for (int k = 1; k <= limit; ++k) {
             float rho;
             if (k > 1 && anisotropic) dir = scatter(dir, rng);
             else if (k > 1) dir = uniformSphereDirection(rng);
-            if (!collide(p, dir, rng, beta, p, rho)) break;
             const bool low = lowOrders && k <= kLowOrders;
-            const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr, low ? byLight_.data() : nullptr);
-            sum += beta * (shading_.albedo * direct + emitted(p, rho));
-            if (low)
-                for (size_t l = 0; l < std::min(byLight_.size(), lowOrderLights); ++l)
-                    lowOrders[l] += beta * shading_.albedo * byLight_[l];
+            // With guides, the point and distant lights' estimate for collision k comes from
+            // guidedDirect: at the walk's own collision along `dir` (weighed `reused`), or by a
+            // flight of its own from p (whose direction is the first of its path when k = 1).
+            float reused = 0.0f;
+            if (guided_) {
+                Rgb weight = beta, own;
+                Vec3 towards;
+                if (guidedDirect(p, uniform ? nullptr : &from, dir, rng, weight, reused, own, towards, low))
+                    add(own, k == 1 ? towards : first, low ? &weight : nullptr);
+                from = dir, uniform = false;
+            }
+            if (!collide(p, dir, rng, beta, p, rho)) break;
+            const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr, low ? byLight_.data() : nullptr,
+                                             guided_ ? Lights::Environment : Lights::All);
+            add(beta * (shading_.albedo * direct + emitted(p, rho)), first, low ? &beta : nullptr);
+            if (reused > 0) {
+                const Rgb delta = directFluence(p, rng, &dir, low ? byLight_.data() : nullptr, Lights::Delta);
+                const Rgb weight = beta * reused;
+                add(weight * shading_.albedo * delta, first, low ? &weight : nullptr);
+            }
             if (k == bounces) {
-                sum += beta * shading_.albedo * remainder(p, rho, dir);
+                add(beta * shading_.albedo * remainder(p, rho, dir), first, nullptr);
                 break;
             }
             beta = beta * shading_.albedo;
@@ -180,6 +220,46 @@ public:
     }
 
 private:
+    // The next-event estimate of the point and distant lights for the walk's next collision from
+    // p, by one-sample MIS over two ways of drawing the direction ω towards it: the walk's own
+    // density f (p(from · ω), uniform for `from` null), or p about the way to one of those lights
+    // (chance ½ each, the lights in equal shares), weighed f / q with q the mixture's density.
+    // Light reaching the collision scatters towards p with weight 4π p(ω · toLight): drawn from f
+    // alone, the rare ω near a light's direction carries up to 4π p_max times the mean (190 at
+    // g = 0.9; a thousandth of a point-lit cloud's probe walks held a fifth of their fluence),
+    // while the two lobes' product has as much mass near the light's direction as near `from`.
+    // When the draw is f's, ω is the walk's own `dir` and the caller weighs the estimate at its
+    // collision by `reused` = f / q (the walk itself goes on unweighed: a mixture in its own
+    // directions would compound f / q over the bounces). Else a flight of its own along ω: true
+    // with its estimate in `out`, `weight` (β on entry) times f / q, its direction in `towards`,
+    // and its shares in byLight_ when `low`.
+    bool guidedDirect(const Vec3& p, const Vec3* from, const Vec3& dir, RandomStream& rng, Rgb& weight,
+                      float& reused, Rgb& out, Vec3& towardsLight, bool low) {
+        const Phase& phase = shading_.phase;
+        const auto towards = [&](const Light* light) { return light->sample(p, 0, 0).toLight; };
+        const auto mixture = [&](const Vec3& w, double f) {
+            double guided = 0;
+            for (const Light* light : guides_) guided += phase.evaluate(dot(towards(light), w));
+            return 0.5 * f + 0.5 * guided / double(guides_.size());
+        };
+        const auto own = [&](const Vec3& w) { return from ? phase.evaluate(dot(*from, w)) : kInv4Pi; };
+        if (rng.uniform() < 0.5f) {
+            const double f = own(dir);
+            reused = float(f / mixture(dir, f));
+            return false;
+        }
+        const size_t g = std::min(size_t(rng.uniform() * float(guides_.size())), guides_.size() - 1);
+        const Vec3 w = scatter(towards(guides_[g]), rng);
+        towardsLight = w;
+        Vec3 y;
+        float rho;
+        if (!collide(p, w, rng, weight, y, rho)) return false;
+        const double f = own(w);
+        weight = weight * float(f / mixture(w, f));
+        out = weight * shading_.albedo * directFluence(y, rng, &w, low ? byLight_.data() : nullptr, Lights::Delta);
+        return true;
+    }
+
     // The walk's next direction after arriving along `from`: light reaching the walk's last point
     // travels along −result into −from, with density p(from · result).
     Vec3 scatter(const Vec3& from, RandomStream& rng) const {
@@ -255,6 +335,8 @@ private:
     bool grey_ = true;
     std::vector<Rgb> byLight_;  // directFluence's shares for the low orders (one per light)
     std::vector<const EnvironmentLight*> environments_;  // by light: the light when it is one, else null
+    std::vector<const Light*> guides_;  // the point and distant lights, which guidedDirect draws towards
+    bool guided_ = false;               // an anisotropic phase and some guides
 };
 
 }  // namespace lg

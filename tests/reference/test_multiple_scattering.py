@@ -97,17 +97,21 @@ def test_without_calibration_the_held_out_energy_is_off():
     assert not (0.85 <= energy <= 1.15 and ms_error <= 0.30)
 
 
-@pytest.mark.parametrize("phase", [{}, {"anisotropy": 0.85}, {"anisotropy": 0.8, "anisotropy_back": -0.4,
-                                                               "anisotropy_back_weight": 0.3}],
+@pytest.mark.parametrize("phase, noise_bound", [({}, 0.01), ({"anisotropy": 0.85}, 0.03),
+                                                ({"anisotropy": 0.8, "anisotropy_back": -0.4,
+                                                  "anisotropy_back_weight": 0.3}, 0.011)],
                          ids=["isotropic", "g0.85", "two-lobe"])
-def test_traced_bounces_match_a_brute_force_path_tracer(phase):
+def test_traced_bounces_match_a_brute_force_path_tracer(phase, noise_bound):
     """ms_bounces = 24 on a homogeneous box of albedo 0.6, isotropic and anisotropic (the walks
     then draw every direction from the phase, the first around the camera ray, and weigh their
     next-event estimates by it): the MSG then only stands for light
     scattered 25 times or more (≈ 0.6^24 of it, 5e-6), so the traced estimator's mean must equal
     Mitsuba's brute-force multiple scattering (full − max_depth 2) within three standard errors
     of the two means (per-pixel variances from independent halves), plus the 1% that the single
-    scattering comparison (test_mitsuba.py) allows for our primary-step quadrature."""
+    scattering comparison (test_mitsuba.py) allows for our primary-step quadrature. The mean's
+    relative standard error is bounded too: with the sun's next-event estimates following the
+    walk's directions alone it was 0.55% / 4.3% / 1.4%, with the phase about the sun in their
+    mixture (MediumWalk::guidedDirect) 0.55% / 1.9% / 0.8%."""
     from lightgraph import mitsuba as lgmi
 
     ctx = lg.Context()
@@ -134,3 +138,4 @@ def test_traced_bounces_match_a_brute_force_path_tracer(phase):
     print(f"traced bounces {m_ours:.6g} ± {e_ours:.2g}, path tracer {m_ref:.6g} ± {e_ref:.2g}")
     assert m_ref > 0
     assert abs(m_ours - m_ref) <= tolerance
+    assert e_ours / m_ours < noise_bound
