@@ -343,7 +343,108 @@ double netRelativeRms(double sumSquares, double sumNoise, double sumReference, s
     return std::sqrt(std::max(sumSquares - sumNoise, 0.0) / double(n)) / (sumReference / double(n));
 }
 
+// The probes' heavy tails (see smoothHeavyTails): a probe whose fluence exceeds kTailCap times the
+// mean of the probes around it keeps kTailCap times that mean, and the rest of its estimate
+// is spread over a kernel kTailKernelScale times the correction's radius. Chosen on
+// cloud_point_g9 (bench/trade/held_out.py, a point light at g = 0.9), whose MS error over bake
+// seeds 4-7 went 0.287 -> 0.248 / 0.217 / 0.198 at caps 50 / 20 / 10 (kernel x3) and 0.237 /
+// 0.194 at kernels x2 / x5 (cap 20); every other scene is held out (docs/trade.md).
+constexpr double kTailCap = 20;
+constexpr double kTailKernelScale = 3;
+
 }  // namespace
+
+// Under a peaked phase a walk meets, by rare turns of its direction towards a light, forward
+// scattered light that its next-event estimates weigh by up to 4π p_max: one probe in a hundred
+// held 40% of a point-lit cloud's probe fluence at g = 0.9, and each such probe raised the
+// correction within its kernel. The probes returned keep, each, at most kTailCap times the mean
+// fluence of the probes within the correction's `radius` (leave-one-out), scaling all its
+// values (walks, flux, low orders) alike; what is cut is spread back over a kernel
+// kTailKernelScale times wider, normalised to the probes there and rescaled so that the sum
+// over the probes is kept. That light is a smooth part of the field (it reaches every point the
+// light's forward scattered light reaches), so the wider kernel costs little resolution and
+// averages many more of its rare estimates. Isotropic walks rarely go past the cap (the study's
+// scenes moved by at most 0.001).
+ProbeSet smoothHeavyTails(const Context& context, const ProbeSet& in, double radius, const Vec3& lo, const Vec3& hi) {
+    const size_t n = in.positions.size();
+    ProbeSet out = in;
+    std::vector<float> phi(n), keep(n, 1.0f);
+    for (size_t p = 0; p < n; ++p) phi[p] = 0.5f * (in.first[p].luminance() + in.second[p].luminance());
+    const double twoSigma2 = -radius * radius / std::log(kKernelTailWeight);
+    {  // the cap, from the mean fluence of the neighbours
+        KernelLattice lattice(lo, hi, radius, twoSigma2, 2, kMaxLatticeNodes);
+        for (size_t p = 0; p < n; ++p) {
+            const float f[2] = {phi[p], 1.0f};
+            lattice.splat(in.positions[p], f);
+        }
+        lattice.blur(context);
+        forEachProbe(context, n, [&](size_t p) {
+            float s[2];
+            lattice.gather(in.positions[p], s);
+            const double self = lattice.selfWeight(in.positions[p]);
+            const double neighbours = double(s[1]) - self;
+            if (!(neighbours > 1)) return;
+            const double cap = kTailCap * (double(s[0]) - self * double(phi[p])) / neighbours;
+            if (cap > 0 && double(phi[p]) > cap) keep[p] = float(cap / double(phi[p]));
+        });
+    }
+    double cut = 0;
+    for (size_t p = 0; p < n; ++p) cut += double(phi[p]) * double(1 - keep[p]);
+    if (!(cut > 0)) return out;
+
+    // What is cut, per channel: a count (the kernel's normalisation), the fluence, and with an
+    // anisotropic phase the flux and each light's low orders' fluence and flux.
+    const size_t lights = in.lights;
+    const bool directional = in.flux.size() == n;
+    const size_t channels = 4 + (directional ? 3 + 4 * lights : 0);
+    const double wide = radius * kTailKernelScale;
+    context.checkMemory(KernelLattice::bytes(lo, hi, wide, int(channels), kMaxLatticeNodes),
+                        "the probes' tails' kernel sums");
+    KernelLattice lattice(lo, hi, wide, twoSigma2 * kTailKernelScale * kTailKernelScale, int(channels),
+                          kMaxLatticeNodes);
+    std::vector<float> v(channels);
+    for (size_t p = 0; p < n; ++p) {
+        const float t = 1 - keep[p];
+        const Rgb f = (in.first[p] + in.second[p]) * (0.5f * t);
+        v[0] = 1, v[1] = f.r, v[2] = f.g, v[3] = f.b;
+        if (directional) {
+            const Vec3 g = in.flux[p] * double(t);
+            v[4] = float(g.x), v[5] = float(g.y), v[6] = float(g.z);
+            for (size_t l = 0; l < lights; ++l) {
+                const Vec3 h = in.lowFlux[p * lights + l] * double(t);
+                float* c = &v[7 + 4 * l];
+                c[0] = in.lowFluence[p * lights + l] * t, c[1] = float(h.x), c[2] = float(h.y), c[3] = float(h.z);
+            }
+        }
+        lattice.splat(in.positions[p], v.data());
+    }
+    lattice.blur(context);
+    std::vector<float> spread(n * channels);  // the kernel's mean of what is cut, at each probe
+    forEachProbe(context, n, [&](size_t p) {
+        float* s = &spread[p * channels];
+        lattice.gather(in.positions[p], s);
+        const float norm = s[0] > 0 ? 1.0f / s[0] : 0.0f;
+        for (size_t c = 1; c < channels; ++c) s[c] *= norm;
+    });
+    double given = 0;
+    for (size_t p = 0; p < n; ++p) given += Rgb(spread[p * channels + 1], spread[p * channels + 2], spread[p * channels + 3]).luminance();
+    const float rescale = given > 0 ? float(cut / given) : 0.0f;
+    for (size_t p = 0; p < n; ++p) {
+        const float* s = &spread[p * channels];
+        const float k = keep[p];
+        const Rgb tail = Rgb(s[1], s[2], s[3]) * rescale;
+        out.first[p] = in.first[p] * k + tail;
+        out.second[p] = in.second[p] * k + tail;
+        if (!directional) continue;
+        out.flux[p] = in.flux[p] * double(k) + Vec3(s[4], s[5], s[6]) * double(rescale);
+        for (size_t l = 0; l < lights; ++l) {
+            const float* c = &s[7 + 4 * l];
+            out.lowFluence[p * lights + l] = in.lowFluence[p * lights + l] * k + c[0] * rescale;
+            out.lowFlux[p * lights + l] = in.lowFlux[p * lights + l] * double(k) + Vec3(c[1], c[2], c[3]) * double(rescale);
+        }
+    }
+    return out;
+}
 
 ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
@@ -403,36 +504,13 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     return out;
 }
 
-CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,
+CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& raw, MsgGrid& grid,
                                const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
     CalibrationReport report;
-    const size_t n = probes.positions.size();
+    const size_t n = raw.positions.size();
     if (n == 0) return report;
-
-    // What the renderer reads at each probe: the raw MSG under the density mask.
     const Shading& shading = lights.shading;
-    const auto& densityGrid = *lights.volume->grids().density;
-    std::vector<Rgb> fluence(n), base(n), graph(n), noise(n);
-    std::vector<float> rho(n);
-    DensitySampler density(lights.volume->grids());
-    for (size_t p = 0; p < n; ++p) {
-        rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(toVdb(probes.positions[p]))));
-        fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
-        const Rgb d = probes.first[p] - probes.second[p];
-        noise[p] = d * d * 0.25f;  // variance of the mean of the two walks
-    }
-    // The response's knots come from the probes' densities; the lookup's mask depends on them.
-    DensityResponse response = initialResponse(rho, settings.densityKnots);
-    {
-        const auto accessor = grid.grid->getConstAccessor();
-        const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
-        const float floor = maskFloor(response);
-        for (size_t p = 0; p < n; ++p) {
-            const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, toVdb(probes.positions[p]) * inverseVoxel);
-            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, floor, shading.scatterMaskDensity);
-        }
-    }
 
     // Kernel radius: a ball that holds kernelProbes of the probes on average over the active
     // region, and no less than an MSG voxel (a finer correction than the grid can hold is noise)
@@ -447,22 +525,54 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const double kernel = double(settings.kernelProbesFor(shading.phase));
     const double radius = std::max(ballRadius(kernel),
                                    std::min(grid.grid->voxelSize().x(), ballRadius(kMaxBallProbes * kernel)));
+    // The voxels the correction is applied at, and a box holding them and the probes.
+    std::vector<Vec3> centres;
+    const double h = grid.grid->voxelSize().x();
+    for (auto v = grid.grid->cbeginValueOn(); v; ++v)
+        if (v.isVoxelValue()) centres.push_back(Vec3(v.getCoord().x(), v.getCoord().y(), v.getCoord().z()) * h);
+    Vec3 lo = raw.positions[0], hi = lo;
+    for (const std::vector<Vec3>* points : {&raw.positions, const_cast<const std::vector<Vec3>*>(&centres)})
+        for (const Vec3& x : *points)
+            for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], x[a]), hi[a] = std::max(hi[a], x[a]);
+
+    // The fit reads the probes with their heavy tails spread (smoothHeavyTails); the bake's
+    // self-assessment compares it with the probes as traced, unbiased.
+    context.checkMemory(double(n) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + raw.lights * (sizeof(Vec3) + sizeof(float))),
+                        "a copy of the bake's " + std::to_string(n) + " probes");
+    const ProbeSet probes = smoothHeavyTails(context, raw, radius, lo, hi);
+
+    // What the renderer reads at each probe: the raw MSG under the density mask.
+    const auto& densityGrid = *lights.volume->grids().density;
+    // The noise is the probes' as traced: the correction's noise estimate below does not credit
+    // the tails' spreading (an upper bound where the tails are heavy).
+    std::vector<Rgb> fluence(n), base(n), graph(n), tracedFluence(n), tracedNoise(n);
+    std::vector<float> rho(n);
+    DensitySampler density(lights.volume->grids());
+    for (size_t p = 0; p < n; ++p) {
+        rho[p] = shading.primaryDensity(density.sample(densityGrid.worldToIndex(toVdb(probes.positions[p]))));
+        fluence[p] = (probes.first[p] + probes.second[p]) * 0.5f;
+        tracedFluence[p] = (raw.first[p] + raw.second[p]) * 0.5f;
+        const Rgb d = raw.first[p] - raw.second[p];
+        tracedNoise[p] = d * d * 0.25f;  // variance of the mean of the two walks
+    }
+    // The response's knots come from the probes' densities; the lookup's mask depends on them.
+    DensityResponse response = initialResponse(rho, settings.densityKnots);
+    {
+        const auto accessor = grid.grid->getConstAccessor();
+        const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
+        const float floor = maskFloor(response);
+        for (size_t p = 0; p < n; ++p) {
+            const openvdb::Vec3s m = openvdb::tools::BoxSampler::sample(accessor, toVdb(probes.positions[p]) * inverseVoxel);
+            base[p] = Rgb(m.x(), m.y(), m.z()) * densityMask(rho[p], shading.scatterMaskPower, floor, shading.scatterMaskDensity);
+        }
+    }
 
     // The field in space and the response in density, fitted in turn: each absorbs what the
     // other leaves of the ratio between the probes and the lookup. The kernel sums at the probes
     // are taken once, split by the response's knots; each round then costs O(probes x knots).
     const KnotWeights hats(response, rho);
     std::vector<float> noiseLuminance(n);
-    for (size_t p = 0; p < n; ++p) noiseLuminance[p] = noise[p].luminance();
-    // The voxels the correction is applied at, and a box holding them and the probes.
-    std::vector<Vec3> centres;
-    const double h = grid.grid->voxelSize().x();
-    for (auto v = grid.grid->cbeginValueOn(); v; ++v)
-        if (v.isVoxelValue()) centres.push_back(Vec3(v.getCoord().x(), v.getCoord().y(), v.getCoord().z()) * h);
-    Vec3 lo = probes.positions[0], hi = lo;
-    for (const std::vector<Vec3>* points : {&probes.positions, const_cast<const std::vector<Vec3>*>(&centres)})
-        for (const Vec3& x : *points)
-            for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], x[a]), hi[a] = std::max(hi[a], x[a]);
+    for (size_t p = 0; p < n; ++p) noiseLuminance[p] = tracedNoise[p].luminance();
     context.checkMemory(double(n) * double(hats.count + 7) * sizeof(Rgb) + double(centres.size()) * sizeof(Vec3) +
                             KernelLattice::bytes(lo, hi, radius, 4, kMaxLatticeNodes),
                         "the calibration's kernel sums at " + std::to_string(n) + " probes");
@@ -508,11 +618,12 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     const Shrinkage shrink(fluence, graph, settings.priorProbes);
     report.response = response;
 
-    // Self-assessment: leave-one-out residuals at the probes (luminance), net of their own noise.
+    // Self-assessment: leave-one-out residuals at the probes as traced (luminance), net of their
+    // own noise.
     double sumFluence = 0, sumNoise = 0, sumGraphSq = 0, sumFittedSq = 0, sumDirect = 0;
     Rgb sumRawFluence, sumBase;  // the uncorrected graph estimate's ratio
     for (size_t p = 0; p < n; ++p) {
-        sumRawFluence += fluence[p];
+        sumRawFluence += tracedFluence[p];
         sumBase += base[p];
     }
     Rgb global(1.0f);
@@ -530,9 +641,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     }
     double sumCorrectionNoise = 0;  // Σ φ (relative noise)², for the fluence-weighted mean
     for (size_t p = 0; p < n; ++p) {
-        const double phi = fluence[p].luminance(), scaled = (global * base[p]).luminance();
+        const double phi = tracedFluence[p].luminance(), scaled = (global * base[p]).luminance();
         sumFluence += phi;
-        sumNoise += noise[p].luminance();
+        sumNoise += tracedNoise[p].luminance();
         sumGraphSq += (phi - scaled) * (phi - scaled);
         sumFittedSq += (phi - fitted[p]) * (phi - fitted[p]);
         sumCorrectionNoise += phi * correctionNoise[p] * correctionNoise[p];

@@ -134,6 +134,12 @@ struct ProbeSet {
 // probe draws from its own stream keyed by (seed, probe). Throws Cancelled.
 ProbeSet traceProbes(const Context& context, const Scene& lights, const CalibrationSettings& settings);
 
+// The probes as the correction's fit reads them: any probe whose fluence exceeds kTailCap (20)
+// times the mean of its neighbours within `radius` (the correction's kernel radius) scaled down
+// to that, every value alike, and what is cut spread over a kernel three times wider, keeping
+// the sum over the probes. `lo`, `hi`: a box holding them. Throws InvalidArgument (memory limit).
+ProbeSet smoothHeavyTails(const Context& context, const ProbeSet& probes, double radius, const Vec3& lo, const Vec3& hi);
+
 // Fits the correction of `grid` (the scene's raw MSG) to the probes — a smooth field in space,
 // which multiplies every voxel of `grid`, and a density response for the lookup (in the report).
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,

@@ -89,3 +89,13 @@ target_compile_options(test_probe_placement PRIVATE ${LG_WARNINGS})
 target_link_options(test_probe_placement PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
 add_test(NAME test_probe_placement COMMAND test_probe_placement)
 set_tests_properties(test_probe_placement PROPERTIES LABELS "c" TIMEOUT 120)
+
+# The calibration's spreading of heavy-tailed probes, on synthetic probes (internal, as above).
+add_executable(test_probe_tails test_probe_tails.cpp $<TARGET_OBJECTS:lightgraph_objects>)
+target_include_directories(test_probe_tails PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_probe_tails PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR
+  PkgConfig::OCIO ${CMAKE_DL_LIBS})
+target_compile_options(test_probe_tails PRIVATE ${LG_WARNINGS})
+target_link_options(test_probe_tails PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
+add_test(NAME test_probe_tails COMMAND test_probe_tails)
+set_tests_properties(test_probe_tails PROPERTIES LABELS "c" TIMEOUT 60)
