@@ -77,25 +77,19 @@ target_compile_options(test_grown_files PRIVATE ${LG_WARNINGS})
 add_test(NAME test_grown_files COMMAND test_grown_files)
 set_tests_properties(test_grown_files PROPERTIES LABELS "c" TIMEOUT 120 ENVIRONMENT "LG_TEST_TMP=${LG_TEST_TMP}")
 
-# Where the bake's probes sit, against closed forms on a ball: the core's own objects, linked
-# in, since traceProbes is internal (the public API builds the scene). hidden.map keeps the
-# executable's copies of OpenVDB's inline functions out of its dynamic symbols: exported, they
-# interposed libopenvdb's own and openvdb::initialize() crashed.
-add_executable(test_probe_placement test_probe_placement.cpp $<TARGET_OBJECTS:lightgraph_objects>)
-target_include_directories(test_probe_placement PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(test_probe_placement PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR
-  PkgConfig::OCIO ${CMAKE_DL_LIBS})
-target_compile_options(test_probe_placement PRIVATE ${LG_WARNINGS})
-target_link_options(test_probe_placement PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
-add_test(NAME test_probe_placement COMMAND test_probe_placement)
-set_tests_properties(test_probe_placement PROPERTIES LABELS "c" TIMEOUT 120)
-
-# The calibration's spreading of heavy-tailed probes, on synthetic probes (internal, as above).
-add_executable(test_probe_tails test_probe_tails.cpp $<TARGET_OBJECTS:lightgraph_objects>)
-target_include_directories(test_probe_tails PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(test_probe_tails PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR
-  PkgConfig::OCIO ${CMAKE_DL_LIBS})
-target_compile_options(test_probe_tails PRIVATE ${LG_WARNINGS})
-target_link_options(test_probe_tails PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
-add_test(NAME test_probe_tails COMMAND test_probe_tails)
-set_tests_properties(test_probe_tails PROPERTIES LABELS "c" TIMEOUT 60)
+# Tests of the core's internals, with its own objects linked in (traceProbes and the calibration
+# are internal; the public API builds the scene). hidden.map keeps the executable's copies of
+# OpenVDB's inline functions out of its dynamic symbols: exported, they interposed libopenvdb's
+# own and openvdb::initialize() crashed.
+function(lg_core_test name)
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:lightgraph_objects>)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR
+    PkgConfig::OCIO ${CMAKE_DL_LIBS})
+  target_compile_options(${name} PRIVATE ${LG_WARNINGS})
+  target_link_options(${name} PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hidden.map")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "c" TIMEOUT 120)
+endfunction()
+lg_core_test(test_probe_placement)  # where the bake's probes sit, against closed forms on a ball
+lg_core_test(test_probe_tails)      # the calibration's spreading of heavy-tailed probes
