@@ -69,9 +69,10 @@ def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name)
     directional term (MsgGrid::flux, low) must keep the MS energy within 0.85-1.15 either way, as
     on the isotropic scenes (an isotropic lookup of the same fluence is x1.49 / x0.43 at 160x90,
     bench/trade/held_out.py). Measured over graph and bake seeds 0-3
-    (bench/trade/anisotropic_seeds.py, 2026-12-18, night, each light's low orders apart): energy
-    0.97-0.99 on cloud_g85 and 0.95-1.00 on cloud_back_g85; MS error 0.16 and 0.21-0.23, full 0.14
-    and 0.18-0.20.
+    (bench/trade/anisotropic_seeds.py, 2026-12-24, the lights' next-event estimates by MIS and
+    the probes' heavy tails spread): energy 0.96-0.995 on cloud_g85 and 0.935-0.97 on
+    cloud_back_g85; MS error 0.12-0.145 and 0.18-0.185, full 0.11-0.13 and 0.16 (before those
+    two, 2026-12-23: MS error 0.14-0.21 and 0.17-0.22).
     One von Mises-Fisher lobe for all the light (before the low orders were held apart) gave
     0.78-0.82 in energy from the sun's side and MS error 0.23-0.29, which these bounds refuse."""
     ref = reference(name)
@@ -81,8 +82,8 @@ def test_anisotropic_multiple_scattering_against_the_path_traced_reference(name)
     full_error = rel_error(beauty, ref["full"], ref["full_std"], mask)
     print(f"{name}: MS energy x{energy:.3f}, MS error {ms_error:.3f}, full error {full_error:.3f}")
     assert 0.85 <= energy <= 1.15
-    assert ms_error <= 0.28
-    assert full_error <= 0.25
+    assert ms_error <= 0.24
+    assert full_error <= 0.20
 
 
 def test_without_calibration_the_held_out_energy_is_off():
