@@ -47,7 +47,7 @@ def equal_error_time(mitsuba_runs, target_error, measure=lambda r: r["full"]["er
     """Seconds Mitsuba needs for `target_error` by `measure` (log-log interpolation of its runs;
     beyond the last run, error ∝ time^-1/2)."""
     points = sorted((r["seconds"], measure(r)) for r in mitsuba_runs if measure(r) > 0)
-    if not points:
+    if not points or not target_error > 0:  # an error below the reference's noise reads 0: no time to match
         return math.nan
     for (t0, e0), (t1, e1) in zip(points, points[1:]):
         if e1 <= target_error <= e0 and e0 > e1:
@@ -192,7 +192,9 @@ def table(results, args):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="small images and few settings (a smoke test)")
-    parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire", "thick"])
+    parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire", "thick"],
+                        help="the study's scenes, or any of bench/trade/held_out.py's (e.g. cloud_g85, an "
+                             "anisotropic phase) at the same scale")
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
     parser.add_argument("--replot", type=Path, metavar="RESULTS_JSON",
@@ -217,6 +219,10 @@ def main() -> None:
         return
     ctx = lg.Context()
     all_studies = scenes.studies(scale)
+    import held_out  # its scenes share the study's sizes (320x180 or 216x288 at scale 1)
+
+    for name, case in held_out.cases(scale).items():
+        all_studies.setdefault(name, scenes.Study(case.name, case.size, case.build, case.reference_spp))
     results = [run_scene(ctx, all_studies[name], args, args.out / "cache") for name in args.scenes]
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "results.json").write_text(json.dumps(results, indent=1))
