@@ -459,7 +459,7 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     const bool directional = !lights.shading.phase.isotropic();
     // The low orders' values per probe: one per light, up to MsgGrid::kMaxLowOrderLights.
     const size_t perLight = directional ? std::min(lights.lights.size(), MsgGrid::kMaxLowOrderLights) : 0;
-    context.checkMemory(double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + 1 + perLight * (sizeof(Vec3) + sizeof(float))),
+    context.checkMemory(ProbeSet::bytes(count, perLight) + double(count),  // and a found flag each
                         "the bake's " + std::to_string(n) + " probes");
     std::vector<Vec3> positions(count);
     std::vector<Rgb> first(count), second(count), direct(count);
@@ -537,8 +537,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
 
     // The fit reads the probes with their heavy tails spread (smoothHeavyTails); the bake's
     // self-assessment compares it with the probes as traced, unbiased.
-    context.checkMemory(double(n) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + raw.lights * (sizeof(Vec3) + sizeof(float))),
-                        "a copy of the bake's " + std::to_string(n) + " probes");
+    context.checkMemory(ProbeSet::bytes(n, raw.lights), "a copy of the bake's " + std::to_string(n) + " probes");
     const ProbeSet probes = smoothHeavyTails(context, raw, radius, lo, hi);
 
     // What the renderer reads at each probe: the raw MSG under the density mask.

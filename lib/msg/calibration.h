@@ -128,6 +128,10 @@ struct ProbeSet {
     double seconds = 0;
     // Multiply over singly scattered fluence over all probes (luminance); 0 without probes.
     double msToSingle() const;
+    // Bytes `count` probes hold with `lights` lights' low orders (for the context's memory limit).
+    static double bytes(size_t count, size_t lights) {
+        return double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + lights * (sizeof(Vec3) + sizeof(float)));
+    }
 };
 
 // Traces the probes through `lights` (the scene the MSG is baked for). Deterministic: each

@@ -168,10 +168,9 @@ public:
                 if (lowFlux) lowFlux[l] = lowFlux[l] - arrival * double(share.luminance());
             }
         };
-        Vec3 from = view ? *view : Vec3();  // what the walk's own density is about,
-        bool uniform = !view;                // or none: the first direction is uniform
         for (int k = 1; k <= limit; ++k) {
             float rho;
+            const Vec3 last = dir;  // what the walk's own density is about after the first collision
             if (k > 1 && anisotropic) dir = scatter(dir, rng);
             else if (k > 1) dir = uniformSphereDirection(rng);
             const bool low = lowOrders && k <= kLowOrders;
@@ -182,9 +181,8 @@ public:
             if (guided_) {
                 Rgb weight = beta, own;
                 Vec3 towards;
-                if (guidedDirect(p, uniform ? nullptr : &from, dir, rng, weight, reused, own, towards, low))
+                if (guidedDirect(p, k == 1 ? view : &last, dir, rng, weight, reused, own, towards, low))
                     add(own, k == 1 ? towards : first, low ? &weight : nullptr);
-                from = dir, uniform = false;
             }
             if (!collide(p, dir, rng, beta, p, rho)) break;
             const Rgb direct = directFluence(p, rng, anisotropic ? &dir : nullptr, low ? byLight_.data() : nullptr,
