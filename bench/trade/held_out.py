@@ -14,7 +14,8 @@ bake says of itself (lg_msg_quality). Scenes:
             under a constant sky alone)
             (on request, added later) cloud7_tinted (chromatic σ), plume_thin (σ_s 2.5, σ_a 0.5, sun
             and sky), cloud_dark (64³, albedo 0.5), fire_two_lights (a sun and a point light),
-            cloud_close (a close, wide view)
+            cloud_close (a close, wide view), cloud64 / cloud256 (the study's cloud generated at
+            64³ / 256³ instead of 128³: the same medium on coarser or finer voxels)
   phase     (on request) cloud_g85: the study's cloud at anisotropy 0.85; cloud_back: its sun moved
             behind it; cloud_back_g85: that at anisotropy 0.85; cloud7_g6: cloud7 at 0.6;
             plume_sun_2lobe: plume_sun with lobes 0.8 / -0.3 (weight 0.2); held out:
@@ -128,6 +129,16 @@ def cloud_close(ctx):
     return scene, lg.Camera(position=(0.4, 0.3, 1.15), look_at=(0.0, 0.0, 0.0), fov=70, context=ctx)
 
 
+def cloud_at(resolution: int):
+    """The study's cloud with its procedural volume generated at another resolution: the same
+    medium per world unit, finer or coarser voxels (how the grid's resolution follows the volume's)."""
+    def build(ctx):
+        scene, camera = scenes.cloud(ctx)
+        volume = lg.Volume.procedural("cloud", resolution=resolution, context=ctx)
+        return lg.Scene(volume, scene.lights, context=ctx, **scene.shading), camera
+    return build
+
+
 def cloud_back(ctx, anisotropy: float = 0.0):
     """The study's cloud (volume, density, sky, camera) with its sun moved behind it, travelling
     towards the camera 30° off the view axis: where a forward-scattering phase shows the lining."""
@@ -202,6 +213,9 @@ def cases(scale: float) -> Dict[str, Case]:
         Case("cloud_dark", size(320, 180), cloud_dark, 1024, True),
         Case("fire_two_lights", size(216, 288), fire_two_lights, 512, True),
         Case("cloud_close", size(320, 180), cloud_close, 1024, True),
+        # The study's cloud at 64^3 and 256^3 (added 2026-12-24 with the grid that follows the probes).
+        Case("cloud64", size(320, 180), cloud_at(64), 1024, True),
+        Case("cloud256", size(320, 180), cloud_at(256), 1024, True),
         # Anisotropic scattering (not in the default run: --scenes cloud_g85 cloud_back cloud_back_g85).
         Case("cloud_g85", size(320, 180), cloud_anisotropic, 1024, True),
         Case("cloud_back", size(320, 180), cloud_back, 1024, True),

@@ -147,7 +147,9 @@ std::vector<ParamSpec> buildRegistry() {
                  "at every bake."),
 
         // --- msg: lg_msg_bake (SPEC-lightgraph.md §3.7-3.11)
-        intParam("msg", "grid_factor", 4, 1, 64, "Multiple-scattering grid voxel size, in density voxels."),
+        intParam("msg", "grid_factor", 0, 0, 64,
+                 "Multiple-scattering grid voxel size, in density voxels; 0: as fine as the probes' correction "
+                 "resolves (a third of its kernel radius), or 4 without probes."),
         intParam("msg", "points_per_kernel", 3, 1, 100000,
                  "k: points per graph under the Gaussian kernel (the kernel holds k x iterations)."),
         floatParam("msg", "kernel_tail_weight", 0.1, 0, 1, true, "Gaussian weight at the kernel radius."),

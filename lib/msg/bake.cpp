@@ -56,6 +56,23 @@ Msg::~Msg() = default;
 double Msg::voxelSize() const { return grid_->grid->voxelSize().x(); }
 uint64_t Msg::activeVoxels() const { return grid_->grid->activeVoxelCount(); }
 
+// Grid spacings per radius of the probes' correction kernel (msg.h). Measured 2026-12-24
+// (docs/trade.md): at 1.2-1.6 spacings per radius the in-volume MS error of the 64^3 volumes
+// fell by 5-30% when the grid was halved, at 2.3 it moved within the seeds' noise, and no scene
+// gained from 4.6 to 9.
+constexpr double kGridSpacingsPerCorrectionRadius = 3;
+constexpr int kUncalibratedGridFactor = 4;  // SPEC-lightgraph.md §3.10, the original's
+
+int msgGridFactor(const Scene& scene, const BakeSettings& settings) {
+    if (settings.gridFactor > 0) return settings.gridFactor;
+    if (!settings.calibration.enabled) return kUncalibratedGridFactor;
+    const Phase& phase = scene.shading.phase;
+    const double radius = correctionKernelRadius(*scene.volume, settings.calibration.probesFor(phase),
+                                                 settings.calibration.kernelProbesFor(phase));
+    const double spacing = radius / kGridSpacingsPerCorrectionRadius / scene.volume->voxelSize();
+    return int(std::clamp(std::floor(spacing), 1.0, 64.0));
+}
+
 namespace {
 
 // Light arriving at graph vertices. One instance per thread.
@@ -233,13 +250,14 @@ openvdb::Vec3SGrid::Ptr msgTopology(const openvdb::FloatGrid& density, double vo
     return grid;
 }
 
-std::string describeSettings(const GraphSettings& g, const BakeSettings& b) {
+std::string describeSettings(const GraphSettings& g, const BakeSettings& b, int gridFactor) {
     std::ostringstream out;
     out << "iterations=" << g.iterations << " graph_seed=" << g.seed << " points=" << g.points
         << " max_edges=" << g.maxEdges << " connection_radius=" << g.connectionRadius
         << " initial_spacing=" << g.initialSpacing << " dart_density=" << g.dartDensity << " darts_per_point=" << g.dartsPerPoint
         << " step=" << g.step << " scatter_density_scale=" << g.scatterDensityScale
-        << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << b.gridFactor
+        << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << gridFactor
+        << (b.gridFactor == 0 ? " (auto)" : "")
         << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight
         << " points_per_cell=" << b.pointsPerCell << " light_sample_scale=" << b.lightSampleScale
         << " cutoff=" << b.cutoff << " msg_seed=" << b.seed
@@ -266,14 +284,16 @@ void checkCompatible(const Scene& graphScene, const Scene& lights) {
 // Bytes of the MSG grid: active density voxels over F^3, dilated (about x8), plus a leaf; four
 // such grids with an anisotropic phase and probes (MsgGrid's angular moments).
 double msgGridBytes(const Scene& scene, const BakeSettings& settings) {
-    const double voxels = double(scene.volume->activeVoxels()) / std::pow(double(settings.gridFactor), 3) * 8 + 512;
+    const double factor = msgGridFactor(scene, settings);
+    const double voxels = double(scene.volume->activeVoxels()) / (factor * factor * factor) * 8 + 512;
     const bool moments = settings.calibration.enabled && !scene.shading.phase.isotropic();
     return voxels * sizeof(Rgb) * (moments ? 4 : 1);
 }
 
 // Aggregation in iteration order, then the kernel estimate at every active MSG voxel (§3.9–3.11).
-std::unique_ptr<MsgGrid> rasterize(const Context& context, const Volume& volume, const std::vector<VertexLight>& vertices,
+std::unique_ptr<MsgGrid> rasterize(const Context& context, const Scene& scene, const std::vector<VertexLight>& vertices,
                                    const BakeSettings& settings, double& radius) {
+    const Volume& volume = *scene.volume;
     const int iterations = int(vertices.size());
     std::vector<Vec3> points;
     std::vector<Rgb> values;
@@ -282,7 +302,7 @@ std::unique_ptr<MsgGrid> rasterize(const Context& context, const Volume& volume,
         values.insert(values.end(), v.diffused.begin(), v.diffused.end());
     }
     auto grid = std::make_unique<MsgGrid>();
-    grid->grid = msgTopology(*volume.grids().density, settings.gridFactor * volume.voxelSize());
+    grid->grid = msgTopology(*volume.grids().density, msgGridFactor(scene, settings) * volume.voxelSize());
     radius = 0;
     if (!points.empty()) {
         const double cell = openvdb::points::computeVoxelSize(PointPositions{points}, uint32_t(settings.pointsPerCell));
@@ -432,13 +452,13 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     for (int i = 0; i < iterations; ++i) vertices[size_t(i)].positions = graph.iterations[size_t(i)].points;
     const auto t2 = clock::now();
     double radius = 0;
-    auto grid = rasterize(context, *lights->volume, vertices, settings, radius);
+    auto grid = rasterize(context, *lights, vertices, settings, radius);
     MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(lights, std::move(grid));
     applyProbes(context, *lights, probed, settings, raw, *msg);
     msg->vertices = std::move(vertices);
     msg->kernelRadius = radius;
-    msg->parameters = describeSettings(graph.settings, settings);
+    msg->parameters = describeSettings(graph.settings, settings, msgGridFactor(*lights, settings));
     for (int i = 0; i < iterations; ++i) {
         msg->secondsLighting += seconds[size_t(i) * 2];
         msg->secondsDiffusion += seconds[size_t(i) * 2 + 1];
@@ -468,20 +488,20 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
         }
         totalPoints += v.positions.size();
     }
-    const Volume& volume = *scene->volume;
     context.checkMemory(double(totalPoints) * (2 * sizeof(Rgb) + 2 * sizeof(Vec3)) + msgGridBytes(*scene, settings),
                         "rasterising " + std::to_string(totalPoints) + " graph vertices");
     Progress progress(context, "rasterize", 1);
     const auto t0 = clock::now();
     double radius = 0;
-    auto grid = rasterize(context, volume, vertices, settings, radius);
+    auto grid = rasterize(context, *scene, vertices, settings, radius);
     const BakeProbes probed = probeBake(context, *scene, settings);
     MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(scene, std::move(grid));
     applyProbes(context, *scene, probed, settings, raw, *msg);
     msg->kernelRadius = radius;
     std::ostringstream parameters;
-    parameters << "iterations=" << vertices.size() << " (merged) grid_factor=" << settings.gridFactor
+    parameters << "iterations=" << vertices.size() << " (merged) grid_factor=" << msgGridFactor(*scene, settings)
+               << (settings.gridFactor == 0 ? " (auto)" : "")
                << " points_per_kernel=" << settings.pointsPerKernel << " kernel_tail_weight=" << settings.kernelTailWeight
                << " points_per_cell=" << settings.pointsPerCell;
     msg->parameters = parameters.str();

@@ -504,6 +504,13 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
     return out;
 }
 
+double correctionKernelRadius(const Volume& volume, double probes, double kernelProbes) {
+    if (!(probes > 0)) return 0;
+    const double voxel = volume.voxelSize();
+    const double activeVolume = double(volume.activeVoxels()) * voxel * voxel * voxel;
+    return std::cbrt(3 * activeVolume * kernelProbes / probes / (4 * kPi));
+}
+
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& raw, MsgGrid& grid,
                                const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
@@ -517,10 +524,8 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     // unless that ball would hold over kMaxBallProbes times as many: the sums cost n x (probes in
     // the ball), quadratic in n on a volume a few MSG voxels wide.
     constexpr double kMaxBallProbes = 8;
-    const double voxel = lights.volume->voxelSize();
-    const double activeVolume = double(lights.volume->activeVoxels()) * voxel * voxel * voxel;
     const auto ballRadius = [&](double probesInBall) {
-        return std::cbrt(3 * activeVolume * probesInBall / double(n) / (4 * kPi));
+        return correctionKernelRadius(*lights.volume, double(n), probesInBall);
     };
     const double kernel = double(settings.kernelProbesFor(shading.phase));
     const double radius = std::max(ballRadius(kernel),

@@ -95,6 +95,11 @@ struct CalibrationSettings {
     static CalibrationSettings fromParams(const ParamReader& params, bool escapeEnergy);
 };
 
+// The correction's kernel radius: a ball that holds `kernelProbes` of `probes` on average over
+// the volume's active region (world units). It is set by the probe count, not by the density's
+// resolution.
+double correctionKernelRadius(const Volume& volume, double probes, double kernelProbes);
+
 // What the probes measured. Energies are over the probes, i.e. weighted by the medium's mass.
 struct CalibrationReport {
     int probes = 0;             // 0: not calibrated

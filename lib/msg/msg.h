@@ -21,7 +21,7 @@ class ParamReader;
 
 // SPEC-lightgraph.md §3.7–3.11 constants, as parameters (scope "msg").
 struct BakeSettings {
-    int gridFactor = 4;          // MSG voxel = gridFactor x density voxel
+    int gridFactor = 0;          // MSG voxel = gridFactor x density voxel; 0: msgGridFactor decides
     int pointsPerKernel = 3;     // k: the kernel holds about k x iterations points
     double kernelTailWeight = 0.1;  // Gaussian weight at the kernel radius
     int pointsPerCell = 8;       // target of the point-grid voxel-size heuristic
@@ -53,6 +53,13 @@ struct BakeSettings {
 
     static BakeSettings fromParams(const ParamReader& params);
 };
+
+// The MSG voxel in density voxels for a bake of `scene` (BakeSettings::gridFactor unless it is
+// 0). With 0 the grid is as fine as what the bake resolves: the probes' correction, a Gaussian
+// whose weight falls to 0.1 at its radius r (σ = r / 2.15), needs a spacing of at most r / 3
+// (0.7σ) to survive trilinear interpolation; a coarser grid blurs it, a finer one only costs.
+// Without probes it is the original's 4.
+int msgGridFactor(const Scene& scene, const BakeSettings& settings);
 
 struct MsgGrid;  // the OpenVDB grid (msg/msg_grid.h)
 

@@ -576,7 +576,7 @@ static void graph_and_bake_can_be_cancelled(void** state) {
     LG_EXPECT_ERROR(lg_graph_create(ctx, scene, p, &g), LG_ERROR_INVALID_ARGUMENT, "'iterations'");
     lg_params_destroy(p);
     p = test_params();
-    LG_CHECK(lg_params_set_int(p, "grid_factor", 0));
+    LG_CHECK(lg_params_set_int(p, "grid_factor", -1));
     LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &m), LG_ERROR_INVALID_ARGUMENT, "'grid_factor'");
     lg_params_destroy(p);
     lg_context_release(c);
@@ -694,7 +694,12 @@ static void calibration_corrects_the_graph_estimate(void** state) {
     float a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
     double probes = -1;
     int i, differ = 0;
+    double calibrated_voxel = 0, volume_voxel = 0;
     (void)state;
+    /* Without probes the default grid is the original's 4 voxels; compare on the calibrated grid. */
+    LG_CHECK(lg_msg_info(msg, &calibrated_voxel, NULL));
+    LG_CHECK(lg_volume_voxel_size(cloud, &volume_voxel));
+    LG_CHECK(lg_params_set_int(p, "grid_factor", (int)lround(calibrated_voxel / volume_voxel)));
     LG_CHECK(lg_params_set_string(p, "calibration", "off"));
     LG_CHECK(lg_msg_bake(ctx, graph, NULL, p, &raw));
     LG_CHECK(lg_msg_quality(raw, "probes", &probes));
@@ -719,6 +724,55 @@ static void calibration_corrects_the_graph_estimate(void** state) {
     LG_CHECK(lg_params_set_int(p, "probes", 4));
     LG_EXPECT_ERROR(lg_msg_bake(ctx, graph, NULL, p, &raw), LG_ERROR_INVALID_ARGUMENT, "'probes'");
     lg_params_destroy(p);
+}
+
+/* The default grid is as fine as the probes' correction: its voxel follows the probes' kernel in
+ * world units, not the density's voxels (the same cloud at 64^3 and 128^3 gets about the same
+ * grid, where a fixed factor would halve it), coarsens with fewer probes, and is 4 density voxels
+ * without probes or as given. */
+static double msg_voxel(const lg_scene* s, const char* name, int value, const char* choice) {
+    lg_params* p = test_params();
+    lg_graph* g = graph_of(ctx, s, 1, 200);
+    lg_msg* m = NULL;
+    double voxel = 0;
+    if (name) LG_CHECK(lg_params_set_int(p, name, value));
+    if (choice) LG_CHECK(lg_params_set_string(p, "calibration", choice));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &m));
+    LG_CHECK(lg_msg_info(m, &voxel, NULL));
+    lg_params_destroy(p);
+    lg_msg_release(m);
+    lg_graph_release(g);
+    return voxel;
+}
+
+static void the_grid_follows_the_probes_kernel(void** state) {
+    lg_volume* volumes[2] = {NULL, NULL};
+    lg_scene* scenes[2] = {NULL, NULL};
+    double h[2], coarse[2], fine, fixed, uncalibrated;
+    int i;
+    (void)state;
+    for (i = 0; i < 2; ++i) {
+        lg_params* p = test_params();
+        LG_CHECK(lg_params_set_int(p, "resolution", 64 << i));
+        LG_CHECK(lg_volume_create_procedural(ctx, "cloud", p, &volumes[i]));
+        lg_params_destroy(p);
+        LG_CHECK(lg_volume_voxel_size(volumes[i], &h[i]));
+        scenes[i] = scene_with(volumes[i], sun, NULL, 0);
+        coarse[i] = msg_voxel(scenes[i], "probes", 2048, NULL);
+    }
+    /* 2048 probes: a kernel radius near 0.36 world units, a grid of about 0.1 (3 and 7 voxels). */
+    assert_true(coarse[0] >= 2 * h[0] && coarse[1] >= 4 * h[1]);
+    assert_true(coarse[0] / coarse[1] > 0.75 && coarse[0] / coarse[1] < 1.34);
+    fine = msg_voxel(scenes[1], "probes", 16384, NULL); /* 8x the probes: half the radius */
+    assert_true(fine <= 0.6 * coarse[1] && fine >= h[1]);
+    fixed = msg_voxel(scenes[1], "grid_factor", 4, NULL);
+    assert_true(fabs(fixed - 4 * h[1]) < 1e-9 * h[1]);
+    uncalibrated = msg_voxel(scenes[1], NULL, 0, "off");
+    assert_true(fabs(uncalibrated - 4 * h[1]) < 1e-9 * h[1]);
+    for (i = 0; i < 2; ++i) {
+        lg_scene_release(scenes[i]);
+        lg_volume_release(volumes[i]);
+    }
 }
 
 /* A nearly transparent cloud scatters almost nothing twice: the bake is skipped (zero grid, a log
@@ -841,6 +895,7 @@ int main(void) {
         cmocka_unit_test(probes_report_the_bake_quality),
         cmocka_unit_test(anisotropic_multiple_scattering_follows_the_view),
         cmocka_unit_test(calibration_corrects_the_graph_estimate),
+        cmocka_unit_test(the_grid_follows_the_probes_kernel),
         cmocka_unit_test(negligible_multiple_scattering_skips_the_bake),
         cmocka_unit_test(traced_bounces_are_deterministic_and_consistent),
     };

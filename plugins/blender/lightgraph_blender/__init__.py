@@ -55,8 +55,9 @@ class LightGraphSettings(bpy.types.PropertyGroup):
                                                    description="Density multiplier of the medium light diffuses through")
     scatter_density_min: bpy.props.FloatProperty(name="MS Density Minimum",
                                                  default=_default("graph", "scatter_density_min", 0.025), min=0.0, soft_max=1.0)
-    grid_factor: bpy.props.IntProperty(name="Grid Factor", default=_default("msg", "grid_factor", 4), min=1, max=64,
-                                       description="Multiple-scattering voxel size in density voxels")
+    grid_factor: bpy.props.IntProperty(name="Grid Factor", default=_default("msg", "grid_factor", 0), min=0, max=64,
+                                       description="Multiple-scattering voxel size in density voxels "
+                                                   "(0: as fine as the bake's probes resolve)")
     mask_power: bpy.props.FloatProperty(name="Mask Power", default=_default("shading", "scatter_mask_power", 1.0), min=0.0, max=16.0,
                                         description="Exponent of the density mask clamp(density, 0, 1)^p")
     scale: bpy.props.FloatProperty(name="Scale", default=_default("shading", "scatter_scale", 1.27), min=0.0, soft_max=10.0,
