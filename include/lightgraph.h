@@ -123,8 +123,10 @@ LG_API lg_status lg_context_set_progress_callback(lg_context* context, lg_progre
                                                   void* user);
 
 /* Sets the memory (bytes) a call on this context may plan to keep (0 = no limit, the default).
- * lg_graph_create and lg_msg_bake estimate what they would keep before allocating it and refuse
- * with LG_ERROR_INVALID_ARGUMENT, the message giving the estimate, when it is above. Since 0.1. */
+ * lg_graph_create and lg_msg_bake (and, since 0.5, lg_volume_open — from the nodes the file
+ * declares, before reading them — lg_volume_create_procedural and lg_volume_create_dense)
+ * estimate what they would keep before allocating it and refuse with LG_ERROR_INVALID_ARGUMENT,
+ * the message giving the estimate, when it is above. Since 0.1. */
 LG_API lg_status lg_context_set_memory_limit(lg_context* context, uint64_t bytes);
 
 /* ============================================================================================

@@ -113,6 +113,7 @@ lg_status lg_volume_open(lg_context* context, const char* path, const lg_params*
         options.emissionRequired = reader.isSet("emission_grid") && !options.emissionGrid.empty();
         if (options.densityGrid.empty())
             lg::fail(Status::InvalidArgument, "parameter 'density_grid' is empty");
+        options.context = &context->context;
         auto handle = std::make_unique<lg_volume>();
         handle->volume = lg::openVolume(path, options);
         context->context.log(lg::LogLevel::Info, "opened " + handle->volume->description() + ": " +
@@ -141,6 +142,11 @@ lg_status lg_volume_create_dense(lg_context* context, const float* density, cons
             lg::fail(Status::InvalidArgument, "voxel_size must be positive and finite");
         for (int i = 0; i < 3; ++i)
             if (!std::isfinite(origin[i])) lg::fail(Status::InvalidArgument, "origin is not finite");
+        // The grids at worst hold every voxel (zeros become background, but the caller's values
+        // are only known once read).
+        context->context.checkMemory(lg::volumeBytes(double(nx) * ny * nz) * (emission ? 2 : 1),
+                                     "a dense volume of " + std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                                         std::to_string(nz) + " voxels");
         auto handle = std::make_unique<lg_volume>();
         handle->volume = lg::createDenseVolume(density, emission, nx, ny, nz, voxel_size,
                                                {origin[0], origin[1], origin[2]}, "dense volume");
@@ -159,6 +165,9 @@ lg_status lg_volume_create_procedural(lg_context* context, const char* kind, con
             lg::fail(Status::InvalidArgument, "unknown procedural volume '" + std::string(kind) + "'; expected cloud");
         const int resolution = int(reader.getInt("resolution"));
         const uint32_t seed = uint32_t(reader.getInt("seed"));
+        const double voxels = std::pow(double(resolution), 3);  // a dense array, then its grid
+        context->context.checkMemory(voxels * sizeof(float) + lg::volumeBytes(voxels),
+                                     "a procedural cloud of resolution " + std::to_string(resolution));
         auto handle = std::make_unique<lg_volume>();
         context->context.run([&] { handle->volume = lg::createProceduralCloud(resolution, seed); });
         *out = handle.release();

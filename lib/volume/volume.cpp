@@ -11,6 +11,7 @@
 #include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/Prune.h>
 
+#include "core/context.h"
 #include "core/error.h"
 #include "volume/vdb_access.h"
 #include "volume/vdb_layout.h"
@@ -173,6 +174,13 @@ bool SpanWalker::next(double& t0, double& t1) {
     return true;
 }
 
+double volumeBytes(double leafVoxels) {
+    // A float leaf: 512 values, two 64-byte masks, its origin and buffer header (~2.2 KB, 4.3 B a
+    // voxel); the internal nodes' tables and the derived mask and brick tables about a tenth more.
+    constexpr double kBytesPerLeafVoxel = (512 * sizeof(float) + 2 * 64 + 48) / 512.0;
+    return leafVoxels * kBytesPerLeafVoxel * 1.1;
+}
+
 std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOpenOptions& options) {
     initializeOpenVdb();
     // Only the grids asked for are read: descriptors and metadata first (names and types), then
@@ -207,6 +215,14 @@ std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOp
             if (!layout.checked(name))
                 fail(Status::Format, "grid '" + name + "'" + where + " is an instance or shares its name with a grid "
                                      "LightGraph cannot check; re-save it as a plain float grid");
+        if (options.context) {
+            double leaves = 0;
+            for (const std::string& name : {options.densityGrid, emissionMeta ? options.emissionGrid : std::string()}) {
+                const auto found = layout.nodes.find(name);
+                if (!name.empty() && found != layout.nodes.end()) leaves += double(found->second.leaves);
+            }
+            options.context->checkMemory(volumeBytes(leaves * 512), "the grids of '" + path + "'");
+        }
         densityBase = file.readGrid(options.densityGrid);
         if (emissionMeta) emissionBase = file.readGrid(options.emissionGrid);
         file.close();

@@ -42,11 +42,20 @@ private:
     bool hasEmission_ = false;
 };
 
+class Context;
+
 struct VolumeOpenOptions {
     std::string densityGrid = "density";
     std::string emissionGrid = "temperature";  // "" for none
     bool emissionRequired = false;             // fail if emissionGrid is missing
+    // When set, what the grids would keep (volumeBytes of the nodes the file's layout declares)
+    // is checked against its memory limit before any tree is read.
+    const Context* context = nullptr;
 };
+
+// What a volume keeps for `voxels` voxels stored in leaf nodes (8³; float values, masks and node
+// tables) and the masks and brick tables derived from its density: the memory limit's estimate.
+double volumeBytes(double leafVoxels);
 
 // Loads a volume from an OpenVDB file. Throws lg::Error (Io, Format, NotFound, Unsupported).
 std::shared_ptr<const Volume> openVolume(const std::string& path, const VolumeOpenOptions& options);

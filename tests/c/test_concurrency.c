@@ -3,6 +3,7 @@
  * caches' build among them, and leaves objects usable; the context's memory limit is honoured. */
 #include <pthread.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "test_util.h"
 
@@ -277,6 +278,33 @@ static void memory_limit_is_honoured(void** state) {
         LG_CHECK(lg_context_set_memory_limit(c, 0));
         LG_CHECK(lg_render_tile(c, s, camera, NULL, NULL, 1, 1, 0, 0, 1, 1, &b, 1));
         lg_scene_release(s);
+    }
+    { /* volumes: a file's grids are refused from the nodes it declares, before they are read */
+        lg_volume *v = NULL, *big = NULL;
+        lg_params* res = test_params();
+        char path[512];
+        static float dense[64 * 64 * 64];
+        const double origin[3] = {0, 0, 0};
+        snprintf(path, sizeof path, "%s/lg_memory_limit_%d.vdb", test_tmp_dir(), (int)getpid());
+        LG_CHECK(lg_params_set_int(res, "resolution", 64));
+        LG_CHECK(lg_volume_create_procedural(c, "cloud", res, &big));
+        LG_CHECK(lg_volume_write(big, path));
+        lg_volume_release(big);
+        for (size_t i = 0; i < sizeof dense / sizeof *dense; ++i) dense[i] = 0.5f;
+        LG_CHECK(lg_context_set_memory_limit(c, 100000)); /* 100 kB */
+        LG_EXPECT_ERROR(lg_volume_open(c, path, NULL, &v), LG_ERROR_INVALID_ARGUMENT, "the grids of");
+        assert_non_null(strstr(lg_last_error(), "memory limit"));
+        LG_EXPECT_ERROR(lg_volume_create_procedural(c, "cloud", res, &v), LG_ERROR_INVALID_ARGUMENT,
+                        "procedural cloud of resolution 64");
+        LG_EXPECT_ERROR(lg_volume_create_dense(c, dense, NULL, 64, 64, 64, 0.1, origin, &v),
+                        LG_ERROR_INVALID_ARGUMENT, "memory limit");
+        LG_CHECK(lg_volume_create_dense(c, dense, NULL, 16, 16, 16, 0.1, origin, &v)); /* ~20 kB */
+        lg_volume_release(v);
+        LG_CHECK(lg_context_set_memory_limit(c, 0));
+        LG_CHECK(lg_volume_open(c, path, NULL, &v));
+        lg_volume_release(v);
+        remove(path);
+        lg_params_destroy(res);
     }
     lg_params_destroy(p);
     lg_context_release(c);

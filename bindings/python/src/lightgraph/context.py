@@ -67,7 +67,7 @@ class Context(Handle):
             by the cancelled call.
         log: called as log(level, message) with `logging` levels; default: the `lightgraph` logger.
         log_level: the minimum level passed on (a `logging` level).
-        memory_limit: bytes a graph or bake may plan to keep (0 = no limit).
+        memory_limit: bytes a graph, bake, volume or light caches may plan to keep (0 = no limit).
         color_config: path of the OpenColorIO config colours are managed by (None: $OCIO, else
             the built-in one). Lights and scenes made afterwards convert their colours into its
             working space (the scene_linear role); see `set_color_config`.

@@ -134,7 +134,8 @@ impl Context {
         check(unsafe { sys::lg_context_set_threads(self.raw, threads) })
     }
 
-    /// Bytes a graph or bake may plan to keep (0 = no limit); above it they are refused.
+    /// Bytes a graph, bake, volume or light caches may plan to keep (0 = no limit); above it
+    /// they are refused.
     pub fn set_memory_limit(&mut self, bytes: u64) -> Result<()> {
         check(unsafe { sys::lg_context_set_memory_limit(self.raw, bytes) })
     }
