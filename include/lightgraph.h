@@ -440,7 +440,9 @@ LG_API lg_status lg_msg_stage_seconds(const lg_msg* msg, const char* stage, doub
 /* What the bake's path-traced probes measured (scope "msg" parameter calibration), by name:
  *  "probes"          number of probes (0: the MSG was not calibrated);
  *  "estimated_error" relative RMS error of the MS term at the probes, net of their own noise
- *                    (mass-weighted, over the volume: the bake's own estimate of its error);
+ *                    (mass-weighted, over the volume: the bake's own estimate of its error).
+ *                    It is the fluence's error: with an anisotropic phase the view-dependent
+ *                    factor's error is not in it (docs/multiple-scattering.md);
  *  "energy_error"    relative standard error of the MS energy the probes measured;
  *  "graph_ratio"     the probes' MS energy / the graph's estimate before correction (luminance);
  *  "graph_error"     estimated_error of the uncorrected graph estimate scaled by graph_ratio;
