@@ -57,9 +57,9 @@ double Msg::voxelSize() const { return grid_->grid->voxelSize().x(); }
 uint64_t Msg::activeVoxels() const { return grid_->grid->activeVoxelCount(); }
 
 // Grid spacings per radius of the probes' correction kernel (msg.h). Measured 2026-12-24
-// (docs/trade.md): at 1.2-1.6 spacings per radius the in-volume MS error of the 64^3 volumes
-// fell by 5-30% when the grid was halved, at 2.3 it moved within the seeds' noise, and no scene
-// gained from 4.6 to 9.
+// (docs/trade.md): the 64^3 volumes at 1.2-1.6 spacings per radius lost 3-27% of their in-volume
+// MS error when the grid was halved (cloud_dark 6% more from 2.3 to 4.7); the 128^3 clouds, at
+// 2.3, moved within the seeds' noise, and again from 4.6 to 9.
 constexpr double kGridSpacingsPerCorrectionRadius = 3;
 constexpr int kUncalibratedGridFactor = 4;  // SPEC-lightgraph.md §3.10, the original's
 
