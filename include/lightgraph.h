@@ -483,6 +483,8 @@ LG_API lg_status lg_msg_iteration_vertices(const lg_msg* msg, size_t iteration, 
  * `positions` (3 doubles per vertex) and `diffused` (3 floats per vertex). Parameters: scope "msg"
  * (grid_factor, points_per_kernel, ...; the kernel holds points_per_kernel x iteration_count
  * points, as in lg_msg_bake). lg_msg_vertex_energy reports 0 received light for such an MSG.
+ * The bake's probes run here (the pieces need none: calibration "off"); when they skip the bake
+ * (skip_below) the vertices' light is taken as zero, as lg_msg_bake's is, so the MSG is zero.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, no iterations, absurd counts, non-finite
  *   positions, negative or non-finite values); LG_ERROR_CANCELLED. Since 0.1. */
 LG_API lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene, size_t iteration_count,

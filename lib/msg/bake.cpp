@@ -492,9 +492,13 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
                         "rasterising " + std::to_string(totalPoints) + " graph vertices");
     Progress progress(context, "rasterize", 1);
     const auto t0 = clock::now();
+    // The probes first: when they skip the bake, the whole bake's vertices carry no light, so
+    // neither do these (pieces baked without probes, as a farm's are, merge into the same MSG).
+    const BakeProbes probed = probeBake(context, *scene, settings);
+    if (probed.skip)
+        for (VertexLight& v : vertices) std::fill(v.diffused.begin(), v.diffused.end(), Rgb());
     double radius = 0;
     auto grid = rasterize(context, *scene, vertices, settings, radius);
-    const BakeProbes probed = probeBake(context, *scene, settings);
     MsgGrid& raw = *grid;
     auto msg = std::make_shared<Msg>(scene, std::move(grid));
     applyProbes(context, *scene, probed, settings, raw, *msg);

@@ -74,6 +74,16 @@ def test_a_tiled_frame_on_the_cluster_equals_the_local_render(client, cloud):
     for name in local:
         assert remote[name].tobytes() == local[name].tobytes(), name
     assert reports[-1] == ("tiles", 1.0) and len(reports) == len(farm.tiles(40, 24, 16))
+    # The workers read the client's light caches (once each, for this frame's scene) rather than
+    # building their own; without them (shadow_cache off) there is nothing to read.
+    before = client.run(farm.light_caches_read)
+    farm.render_frame(client, scene, camera, 40, 24, msg=msg, tile_size=8, samples=1)
+    after = client.run(farm.light_caches_read)
+    assert 1 <= sum(after.values()) - sum(before.values()) <= len(after)
+    exact = farm.render_frame(client, scene, camera, 40, 24, msg=msg, tile_size=8, samples=1, shadow_cache="off")
+    assert client.run(farm.light_caches_read) == after
+    assert exact["beauty"].tobytes() == lg.render(scene, camera, 40, 24, msg=msg, samples=1,
+                                                  shadow_cache="off")["beauty"].tobytes()
 
 
 def test_a_split_bake_on_the_cluster_equals_the_local_bake(client, cloud):
@@ -90,6 +100,20 @@ def test_a_split_bake_on_the_cluster_equals_the_local_bake(client, cloud):
     brighter = lg.Scene(scene.volume, [lg.DistantLight(direction=(0.3, -1, 0.2), intensity=6)])
     farm.bake(client, brighter, iterations=6, pieces=4, graph={"seed": 11}, msg={"points_per_kernel": 2})
     assert sum(client.run(farm.graphs_kept).values()) == kept
+
+
+def test_a_split_bake_the_probes_skip_equals_the_local_bake(client, cloud):
+    # The pieces trace no probes; the merge's probes find almost no multiple scattering in this
+    # near-transparent cloud and skip, and the merged MSG is zero like the whole bake's.
+    scene, _ = cloud
+    thin = lg.Scene(scene.volume, scene.lights, density_scale=0.01)
+    local = lg.Msg.bake(lg.Graph(thin, iterations=4))
+    remote = farm.bake(client, thin, iterations=4, pieces=2)
+    assert local.quality("skipped") == 1 and remote.quality("skipped") == 1
+    points = np.random.default_rng(2).uniform(-1, 1, (2000, 3)).astype(np.float32)
+    assert remote.sample(points, "raw").tobytes() == local.sample(points, "raw").tobytes()
+    assert not remote.sample(points, "raw").any()
+    assert remote.iteration_vertices(0)[1].tobytes() == local.iteration_vertices(0)[1].tobytes()
 
 
 def test_a_worker_killed_mid_frame_has_its_tiles_retried(client, cloud, tmp):

@@ -21,7 +21,9 @@ import hashlib
 import json
 import os
 import pickle
+import tempfile
 import threading
+import weakref
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,11 +69,48 @@ def _context():
     return _CONTEXT
 
 
-def _render_tile_task(scene: Scene, camera: Camera, msg: Optional[Msg], width: int, height: int,
-                      tile: Tuple[int, int, int, int], aovs: Tuple[str, ...], params: Dict[str, Any],
+# A frame's light caches are built once, on the client, and every worker reads them from their
+# file's bytes instead of building its own: reading a sun and a sky's caches is ~50x faster than
+# building them (bench/light_cache_file.py), and the caches are bit for bit the built ones.
+_CACHES_LOCK = threading.Lock()
+_CACHES_READ: "weakref.WeakSet[Scene]" = weakref.WeakSet()  # this worker's scenes that have them
+_CACHES_READ_COUNT = 0
+
+
+def _light_cache_bytes(scene: Scene, params: Dict[str, Any]) -> Optional[bytes]:
+    """The light caches a render of `scene` with these render parameters reads, as their file's
+    bytes; None when it reads none (no lights, shadow_cache off, legacy quadrature)."""
+    if not scene.lights or params.get("shadow_cache", "on") == "off" or params.get("quadrature") == "legacy":
+        return None
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "light_caches.vdb"
+        scene.write_light_caches(path, **params)
+        return path.read_bytes()
+
+
+def _read_light_caches_once(scene: Scene, caches: Optional[bytes]) -> None:
+    """Gives this worker's copy of `scene` the client's light caches before its first tile (one
+    thread reads them; the worker's other tasks wait and then render with them)."""
+    if caches is None:
+        return
+    with _CACHES_LOCK:
+        if scene in _CACHES_READ:
+            return
+        with tempfile.TemporaryDirectory() as directory:
+            path = Path(directory) / "light_caches.vdb"
+            path.write_bytes(caches)
+            scene.read_light_caches(path, context=_context())
+        _CACHES_READ.add(scene)
+        global _CACHES_READ_COUNT
+        _CACHES_READ_COUNT += 1
+
+
+def _render_tile_task(scene: Scene, camera: Camera, msg: Optional[Msg], caches: Optional[bytes], width: int,
+                      height: int, tile: Tuple[int, int, int, int], aovs: Tuple[str, ...], params: Dict[str, Any],
                       fault: Optional[str] = None) -> Tuple[Tuple[int, int, int, int], Dict[str, np.ndarray]]:
     if fault is not None:
         _inject_fault(fault)
+    _read_light_caches_once(scene, caches)
     x0, y0, tw, th = tile
     out = allocate(tw, th, aovs)
     render_tile(scene, camera, width, height, x0, y0, out, msg=msg, context=_context(), **params)
@@ -117,13 +156,21 @@ def _bake_piece_task(scene: Scene, first: int, count: int, graph_params: Dict[st
                 _GRAPHS.popitem(last=False)
     # The kept graph belongs to the volume this process opened first: bake over that same volume.
     lit = scene if graph.scene.volume is scene.volume else Scene(graph.scene.volume, scene.lights, **scene.shading)
-    msg = Msg.bake(graph, lit, context=_context(), **msg_params)
+    # Only the vertices leave this task: the probes that calibrate the grid are traced once, by
+    # the merge on the client (Msg.from_vertices), not by every piece.
+    msg = Msg.bake(graph, lit, context=_context(), **{**msg_params, "calibration": "off"})
     return [msg.iteration_vertices(i) for i in range(count)]
 
 
 def graphs_kept() -> int:
     """Graphs this process keeps for re-bakes (run on a worker with client.run)."""
     return len(_GRAPHS)
+
+
+def light_caches_read() -> int:
+    """Light caches this process has read from the client instead of building them (run on a
+    worker with client.run)."""
+    return _CACHES_READ_COUNT
 
 
 def forget_graphs() -> None:
@@ -148,7 +195,7 @@ def render_frame(client, scene: Scene, camera: Camera, width: int, height: int, 
 
     aovs = tuple(aovs)
     frame = allocate(width, height, aovs)
-    shared = client.scatter([scene, camera, msg], broadcast=True, hash=False)
+    shared = client.scatter([scene, camera, msg, _light_cache_bytes(scene, params)], broadcast=True, hash=False)
     futures = [client.submit(_render_tile_task, *shared, width, height, tile, aovs, params, _fault, pure=False,
                              retries=2)
                for tile in tiles(width, height, tile_size)]
