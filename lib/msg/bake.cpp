@@ -250,14 +250,18 @@ openvdb::Vec3SGrid::Ptr msgTopology(const openvdb::FloatGrid& density, double vo
     return grid;
 }
 
-std::string describeSettings(const GraphSettings& g, const BakeSettings& b, int gridFactor) {
+// "grid_factor=F", marked when msgGridFactor chose F.
+std::string describeGridFactor(const Scene& scene, const BakeSettings& b) {
+    return "grid_factor=" + std::to_string(msgGridFactor(scene, b)) + (b.gridFactor == 0 ? " (auto)" : "");
+}
+
+std::string describeSettings(const GraphSettings& g, const BakeSettings& b, const Scene& scene) {
     std::ostringstream out;
     out << "iterations=" << g.iterations << " graph_seed=" << g.seed << " points=" << g.points
         << " max_edges=" << g.maxEdges << " connection_radius=" << g.connectionRadius
         << " initial_spacing=" << g.initialSpacing << " dart_density=" << g.dartDensity << " darts_per_point=" << g.dartsPerPoint
         << " step=" << g.step << " scatter_density_scale=" << g.scatterDensityScale
-        << " scatter_density_min=" << g.scatterDensityMin << " grid_factor=" << gridFactor
-        << (b.gridFactor == 0 ? " (auto)" : "")
+        << " scatter_density_min=" << g.scatterDensityMin << " " << describeGridFactor(scene, b)
         << " points_per_kernel=" << b.pointsPerKernel << " kernel_tail_weight=" << b.kernelTailWeight
         << " points_per_cell=" << b.pointsPerCell << " light_sample_scale=" << b.lightSampleScale
         << " cutoff=" << b.cutoff << " msg_seed=" << b.seed
@@ -458,7 +462,7 @@ std::shared_ptr<const Msg> bakeMsg(const Context& context, const Graph& graph, s
     applyProbes(context, *lights, probed, settings, raw, *msg);
     msg->vertices = std::move(vertices);
     msg->kernelRadius = radius;
-    msg->parameters = describeSettings(graph.settings, settings, msgGridFactor(*lights, settings));
+    msg->parameters = describeSettings(graph.settings, settings, *lights);
     for (int i = 0; i < iterations; ++i) {
         msg->secondsLighting += seconds[size_t(i) * 2];
         msg->secondsDiffusion += seconds[size_t(i) * 2 + 1];
@@ -504,8 +508,7 @@ std::shared_ptr<const Msg> msgFromVertices(const Context& context, std::shared_p
     applyProbes(context, *scene, probed, settings, raw, *msg);
     msg->kernelRadius = radius;
     std::ostringstream parameters;
-    parameters << "iterations=" << vertices.size() << " (merged) grid_factor=" << msgGridFactor(*scene, settings)
-               << (settings.gridFactor == 0 ? " (auto)" : "")
+    parameters << "iterations=" << vertices.size() << " (merged) " << describeGridFactor(*scene, settings)
                << " points_per_kernel=" << settings.pointsPerKernel << " kernel_tail_weight=" << settings.kernelTailWeight
                << " points_per_cell=" << settings.pointsPerCell;
     msg->parameters = parameters.str();

@@ -21,7 +21,6 @@ import hashlib
 import json
 import os
 import pickle
-import tempfile
 import threading
 import weakref
 from collections import OrderedDict
@@ -82,10 +81,7 @@ def _light_cache_bytes(scene: Scene, params: Dict[str, Any]) -> Optional[bytes]:
     bytes; None when it reads none (no lights, shadow_cache off, legacy quadrature)."""
     if not scene.lights or params.get("shadow_cache", "on") == "off" or params.get("quadrature") == "legacy":
         return None
-    with tempfile.TemporaryDirectory() as directory:
-        path = Path(directory) / "light_caches.vdb"
-        scene.write_light_caches(path, **params)
-        return path.read_bytes()
+    return scene.light_caches_to_bytes(**params)
 
 
 def _read_light_caches_once(scene: Scene, caches: Optional[bytes]) -> None:
@@ -96,10 +92,7 @@ def _read_light_caches_once(scene: Scene, caches: Optional[bytes]) -> None:
     with _CACHES_LOCK:
         if scene in _CACHES_READ:
             return
-        with tempfile.TemporaryDirectory() as directory:
-            path = Path(directory) / "light_caches.vdb"
-            path.write_bytes(caches)
-            scene.read_light_caches(path, context=_context())
+        scene.read_light_caches_from_bytes(caches, context=_context())
         _CACHES_READ.add(scene)
         global _CACHES_READ_COUNT
         _CACHES_READ_COUNT += 1

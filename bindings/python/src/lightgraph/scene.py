@@ -246,6 +246,26 @@ class Scene(Handle):
         ctx = resolve(context)
         ctx.call(lib.lg_scene_read_light_caches, ctx.cdata, self.cdata, os.fsencode(path))
 
+    def light_caches_to_bytes(self, *, context: Optional[Context] = None, **render: Any) -> bytes:
+        """The light caches as the bytes of their file (see write_light_caches)."""
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "light_caches.vdb")
+            self.write_light_caches(path, context=context, **render)
+            with open(path, "rb") as f:
+                return f.read()
+
+    def read_light_caches_from_bytes(self, data: bytes, *, context: Optional[Context] = None) -> None:
+        """Reads light caches from the bytes of their file (see read_light_caches)."""
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "light_caches.vdb")
+            with open(path, "wb") as f:
+                f.write(data)
+            self.read_light_caches(path, context=context)
+
     def __reduce__(self):
         return (_rebuild_scene, (self.volume, self.lights, self.shading))
 
