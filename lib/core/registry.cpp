@@ -264,8 +264,9 @@ std::vector<ParamSpec> buildRegistry() {
                  "Most shadow-cache nodes along the density's longest axis (never finer than its voxels)."),
         intParam("render", "environment_cache_resolution", 64, 4, 256,
                  "Most environment-cache nodes along the density's longest axis."),
-        intParam("render", "environment_cache_samples", 32, 1, 65536,
-                 "Directions the environment cache gathers at every node (importance-sampled by the light)."),
+        intParam("render", "environment_cache_samples", 0, 0, 65536,
+                 "Directions the environment cache gathers at every node (importance-sampled by the light); 0: by the "
+                 "sky's share of the scene's light, 32 for a sky alone down to 16 beside a sun of twice its light."),
         stringParam("render", "quadrature", "unbiased",
                     "unbiased: jittered lattices, Russian roulette, light caches as shadow_cache says; legacy: "
                     "the original LightGraph's quadrature (steps anchored at each ray's origin, jittered by "

@@ -24,6 +24,15 @@ constexpr int kSweepSlabs = 8;
 constexpr double kSamplesPerVoxel = 1.0;
 // Index-space step of the environment cache's sweeps (one per direction), in density voxels.
 constexpr double kEnvironmentStep = 2.0;
+// Directions of an environment cache under auto. Its quadrature's error is a share of the sky's
+// light, so of the image it is that error times the sky's share of the light. Measured under a
+// sky alone (the Mantaflow plume, bench/shadow_cache.py, 2026-12-24), the single scattering's
+// in-volume RMSE against the exact path: below the render's noise at 32 directions, 1.4% at 16,
+// 4.2% at 8 (~ D^-1.6). Auto keeps the image's share of that error at most what 32 directions
+// give a sky alone: D = 32 · share^(1/1.6), never below 16 (at 8 the thick cloud's mean moved
+// -0.24% -> -0.47%), so a sun with a sky of under a third of the light takes 16.
+constexpr int kEnvironmentDirectionsMax = 32, kEnvironmentDirectionsMin = 16;
+constexpr double kEnvironmentQuadratureOrder = 1.6;
 
 // A lattice over the density's support (active voxels dilated by one, plus a voxel of margin, so
 // that the border nodes see no density) with at most `resolution` nodes along its longest axis.
@@ -228,7 +237,7 @@ public:
     void gatherEnvironment(Lattice<Rgb>& incident, const EnvironmentLight& light, const std::vector<uint8_t>& near,
                            const NearNodeCounts& nearCounts) {
         const Rgb& sigmaT = scene_.shading.extinction;
-        const int count = settings_.environmentSamples;
+        const int count = environmentDirections(scene_, light, settings_);
         const int dims[3] = {incident.dim(0), incident.dim(1), incident.dim(2)};
         const double lo[3] = {incident.lo(0), incident.lo(1), incident.lo(2)};
         Lattice<float> depth(lo, incident.spacing(), dims);
@@ -334,6 +343,21 @@ std::string megabytes(double bytes) {
 }
 
 }  // namespace
+
+int environmentDirections(const Scene& scene, const EnvironmentLight& sky, const LightCacheSettings& settings) {
+    if (settings.environmentSamples > 0) return settings.environmentSamples;
+    // Each light's unshadowed fluence at the volume's centre: a sky's ∫L dω, a distant light's
+    // irradiance, a point light's intensity / d².
+    const Vec3 centre = (scene.volume->boundsMin() + scene.volume->boundsMax()) * 0.5;
+    double total = 0;
+    for (const auto& light : scene.lights) {
+        const auto* environment = dynamic_cast<const EnvironmentLight*>(light.get());
+        total += environment ? environment->integral().luminance() : light->sample(centre, 0.5f, 0.5f).value.luminance();
+    }
+    const double share = total > 0 ? sky.integral().luminance() / total : 1.0;
+    const double directions = kEnvironmentDirectionsMax * std::pow(share, 1.0 / kEnvironmentQuadratureOrder);
+    return std::clamp(int(std::lround(directions)), kEnvironmentDirectionsMin, kEnvironmentDirectionsMax);
+}
 
 std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, const Scene& scene,
                                                       const LightCacheSettings& settings) {

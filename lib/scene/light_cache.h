@@ -33,12 +33,18 @@ struct LightCacheSettings {
     bool enabled = true;
     int resolution = 256;            // most shadow-cache nodes along the density's longest axis
     int environmentResolution = 64;  // most environment-cache nodes along the longest axis
-    int environmentSamples = 32;     // directions of the environment cache (each swept once)
+    int environmentSamples = 0;      // directions of the environment cache (each swept once); 0: by the
+                                     // sky's share of the light (environmentDirections)
     bool operator==(const LightCacheSettings& o) const {
         return enabled == o.enabled && resolution == o.resolution &&
                environmentResolution == o.environmentResolution && environmentSamples == o.environmentSamples;
     }
 };
+
+// The directions an environment cache gathers: `settings.environmentSamples`, or under auto (0) as
+// many as the sky's share of the scene's unshadowed fluence needs (16-32, light_cache.cpp).
+class EnvironmentLight;
+int environmentDirections(const Scene& scene, const EnvironmentLight& sky, const LightCacheSettings& settings);
 
 // The cache of one light (index into the scene's light list).
 struct LightCache {

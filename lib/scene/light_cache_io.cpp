@@ -165,7 +165,7 @@ std::shared_ptr<const LightCaches> LightCaches::read(const Context& context, con
     settings.environmentResolution = integer("lightgraph_environment_cache_resolution");
     settings.environmentSamples = integer("lightgraph_environment_cache_samples");
     if (settings.resolution < 8 || settings.resolution > 1024 || settings.environmentResolution < 4 ||
-        settings.environmentResolution > 256 || settings.environmentSamples < 1)
+        settings.environmentResolution > 256 || settings.environmentSamples < 0)
         fail(Status::Format, "'" + path + "' records cache settings out of their ranges");
 
     // Built for this scene? Each part named, so a user sees what changed.

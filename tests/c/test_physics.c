@@ -564,6 +564,67 @@ static void environment_cache_resolves_a_thin_sheet(void** state) {
     lg_volume_release(sheet);
 }
 
+/* The single-scattering image of `scene` (16x16, from above and aside, so the sky's shadowing
+ * varies across it) with environment_cache_samples `directions` (0: auto). */
+static test_image render_with_sky_directions(lg_scene* scene, int directions) {
+    lg_params* p = test_params();
+    lg_params* params = fine_render_params(2);
+    lg_camera* camera = NULL;
+    test_image img = test_image_alloc(16, 16);
+    LG_CHECK(lg_params_set_float3(p, "position", 3, 1, 4));
+    LG_CHECK(lg_params_set_float3(p, "look_at", 0, 0, 0.5));
+    LG_CHECK(lg_params_set_float(p, "fov", 40));
+    LG_CHECK(lg_camera_create(ctx, p, &camera));
+    LG_CHECK(lg_params_set_int(params, "environment_cache_samples", directions));
+    test_render(ctx, scene, camera, params, &img);
+    lg_camera_release(camera);
+    lg_params_destroy(params);
+    lg_params_destroy(p);
+    return img;
+}
+
+static int same_single(const test_image* a, const test_image* b) {
+    return memcmp(a->single, b->single, 16 * 16 * 3 * sizeof(float)) == 0;
+}
+
+/* Under auto (the default) the environment cache gathers as many directions as the sky's share
+ * of the light needs: 32 for a sky alone, 16 beside a sun of over twice its fluence (the sky's
+ * quadrature error is then that share of the image's), and in between for a sun of about the
+ * sky's own fluence (0.8 x 4 pi ~ 10 here). Each count gives its own image, bit for bit. */
+static void environment_cache_directions_follow_the_sky_share(void** state) {
+    const double suns[3] = {0, 40, 10}; /* sky alone, a strong sun, a sun like the sky */
+    const int expected[3] = {32, 16, 0}; /* 0: neither 16 nor 32 */
+    lg_volume* slab = make_slab(1, 1);
+    int i;
+    (void)state;
+    for (i = 0; i < 3; ++i) {
+        lg_light* lights[2];
+        lg_params* p = test_params();
+        lg_scene* scene = NULL;
+        test_image automatic, sixteen, thirtytwo;
+        lights[0] = make_sky(NULL, 2);
+        lights[1] = suns[i] > 0 ? make_distant(0.3, 0.2, -1, suns[i]) : NULL;
+        LG_CHECK(lg_params_set_float3(p, "absorption", 0.5, 0.5, 0.5));
+        LG_CHECK(lg_params_set_float3(p, "scattering", 1.5, 1.5, 1.5));
+        LG_CHECK(lg_scene_create(ctx, slab, lights, lights[1] ? 2 : 1, p, &scene));
+        automatic = render_with_sky_directions(scene, 0);
+        sixteen = render_with_sky_directions(scene, 16);
+        thirtytwo = render_with_sky_directions(scene, 32);
+        assert_false(same_single(&sixteen, &thirtytwo)); /* the count shows in the image */
+        if (expected[i] == 32) assert_true(same_single(&automatic, &thirtytwo));
+        else if (expected[i] == 16) assert_true(same_single(&automatic, &sixteen));
+        else assert_true(!same_single(&automatic, &sixteen) && !same_single(&automatic, &thirtytwo));
+        test_image_free(&automatic);
+        test_image_free(&sixteen);
+        test_image_free(&thirtytwo);
+        lg_scene_release(scene);
+        lg_light_release(lights[0]);
+        if (lights[1]) lg_light_release(lights[1]);
+        lg_params_destroy(p);
+    }
+    lg_volume_release(slab);
+}
+
 /* Scattering colour acts per channel; a zero channel of scattering scatters nothing. */
 static void channels_are_independent(void** state) {
     (void)state;
@@ -603,6 +664,7 @@ int main(void) {
         cmocka_unit_test(anisotropic_sky_map_single_scattering),
         cmocka_unit_test(shadowed_environment_cache_matches_exact_shadow_rays),
         cmocka_unit_test(environment_cache_resolves_a_thin_sheet),
+        cmocka_unit_test(environment_cache_directions_follow_the_sky_share),
         cmocka_unit_test(channels_are_independent),
     };
     return cmocka_run_group_tests(tests, test_context_setup, test_context_teardown);
