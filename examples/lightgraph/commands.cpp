@@ -33,6 +33,20 @@ std::string defaultExr(const std::string& scenePath) {
     return (dot == std::string::npos ? name : name.substr(0, dot)) + ".exr";
 }
 
+// The preview a render writes: --preview's; else, when -o moved the EXR, the scene's preview
+// beside it, named after it with the preview's own extension (out/a.exr -> out/a.png), so that
+// -o never leaves a file by the scene; else the scene's.
+std::string previewPathFor(const RenderOptions& options, const std::string& scenePreview, const std::string& exr) {
+    if (!options.previewPath.empty()) return options.previewPath;
+    if (scenePreview.empty() || options.exrPath.empty()) return scenePreview;
+    const size_t slash = scenePreview.find_last_of('/'), dot = scenePreview.find_last_of('.');
+    const std::string extension =
+        dot != std::string::npos && (slash == std::string::npos || dot > slash) ? scenePreview.substr(dot) : ".png";
+    const size_t exrSlash = exr.find_last_of('/'), exrDot = exr.find_last_of('.');
+    const bool exrHasExtension = exrDot != std::string::npos && (exrSlash == std::string::npos || exrDot > exrSlash);
+    return (exrHasExtension ? exr.substr(0, exrDot) : exr) + extension;
+}
+
 // A grid file (.vdb) can be written at `path`: its directory exists and is writable.
 void checkGridPath(const std::string& path, const std::string& what) {
     const size_t slash = path.find_last_of('/');
@@ -216,7 +230,7 @@ int renderScene(const nlohmann::json& scene, const std::string& where, const std
         const std::string exr = !options.exrPath.empty() ? options.exrPath
                                 : !s.exrPath.empty()     ? s.exrPath
                                                          : defaultExr(options.scenePath);
-        const std::string preview = !options.previewPath.empty() ? options.previewPath : s.previewPath;
+        const std::string preview = previewPathFor(options, s.previewPath, exr);
         checkOutputs(s, {exr, preview, options.contactSheet});
         const double loadSeconds = secondsSince(start);
         const bool cachesRead = readLightCaches(l, common);  // before the bake, which reads them too

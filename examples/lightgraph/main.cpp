@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
     CLI::App* renderCommand = app.add_subcommand("render", "Render a JSON scene (docs/scene-format.md) to EXR");
     renderCommand->add_option("scene", render.scenePath, "Scene file (.json)")->required();
     renderCommand->add_option("-o,--output", render.exrPath, "EXR with all AOVs (default: the scene's, else SCENE.exr)");
-    renderCommand->add_option("--preview", render.previewPath, "Colour-managed preview (PNG/JPEG)");
+    renderCommand->add_option("--preview", render.previewPath,
+                              "Colour-managed preview (PNG/JPEG; default: the scene's, beside the EXR when -o is given)");
     renderCommand->add_option("--set", render.overrides, "Override a scene value: KEY=VALUE, e.g. render.samples=16");
     renderCommand->add_option("--dask", render.daskAddress,
                               "Render on a Dask cluster (scheduler address) through the Python binding");

@@ -55,6 +55,25 @@ def test_render_writes_every_aov(tmp_path):
     assert "128 x   24" in sheet.stdout or "128 x 24" in sheet.stdout  # four 32 x 24 panels
 
 
+def test_output_moves_the_scenes_preview_beside_the_exr(tmp_path):
+    """-o without --preview writes the scene's preview beside the EXR, named after it, not by the
+    scene file; without -o the scene's paths hold."""
+    scene_dir = tmp_path / "scene"
+    out_dir = tmp_path / "out"
+    scene_dir.mkdir()
+    out_dir.mkdir()
+    spec = json.loads(json.dumps(SMALL_CLOUD))
+    spec["output"] = {"exr": "cloud.exr", "preview": "cloud.jpg"}
+    scene = write_scene(scene_dir, spec)
+    result = run("render", scene, "-o", out_dir / "frame.exr", "-q")
+    assert result.returncode == 0, result.stderr
+    assert (out_dir / "frame.exr").exists() and (out_dir / "frame.jpg").stat().st_size > 100
+    assert not (scene_dir / "cloud.jpg").exists() and not (scene_dir / "cloud.exr").exists()
+    result = run("render", scene, "-q")
+    assert result.returncode == 0, result.stderr
+    assert (scene_dir / "cloud.exr").exists() and (scene_dir / "cloud.jpg").exists()
+
+
 def test_anisotropy_brightens_a_backlit_cloud(tmp_path):
     """shading.anisotropy reaches the renderer: a cloud lit from behind, seen against the light,
     is brighter scattering forward than isotropically (and darker scattering backward)."""
@@ -389,7 +408,8 @@ def test_render_on_a_dask_cluster_equals_the_local_render(tmp_path):
     tiles and the split bake run on the cluster, and the EXR equals the local one."""
     distributed = pytest.importorskip("distributed")
     pytest.importorskip("lightgraph.farm")
-    scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"graph": {"iterations": 3}}})
+    scene = write_scene(tmp_path, {**SMALL_CLOUD, "multiple_scattering": {"graph": {"iterations": 3}},
+                                   "output": {"preview": "scene.png"}})
     local = run("render", scene, "-o", tmp_path / "local.exr", "-q")
     assert local.returncode == 0, local.stderr
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
@@ -404,6 +424,9 @@ def test_render_on_a_dask_cluster_equals_the_local_render(tmp_path):
     for name in a:
         assert a[name].tobytes() == b[name].tobytes(), name
     assert a["multiple"].max() > 0
+    # -o moves the scene's preview beside the EXR on the farm as on the command line
+    assert (tmp_path / "local.png").exists() and (tmp_path / "farm.png").exists()
+    assert not (tmp_path / "scene.png").exists()
     bad = subprocess.run([CLI, "render", str(scene), "--dask", "tcp://127.0.0.1:1", "-o", str(tmp_path / "x.exr"), "-q"],
                          capture_output=True, text=True, timeout=120, env={**env, "DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT": "3s"})
     assert bad.returncode == 1 and "lightgraph:" in bad.stderr

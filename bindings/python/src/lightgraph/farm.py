@@ -335,6 +335,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         spec = load(args.scene, args.set)
         exr = Path(args.output) if args.output else (spec.exr or Path(args.scene).with_suffix(".exr"))
         preview = Path(args.preview) if args.preview else spec.preview
+        if not args.preview and preview and args.output:  # -o moves the scene's preview beside the EXR
+            preview = exr.with_suffix(preview.suffix or ".png")
         for path in (exr, preview):  # before the cluster does any work, as the command line does
             if path:
                 check_image_path(path)
