@@ -398,9 +398,11 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     std::unique_ptr<NearNodeCounts> shadowCounts, environmentCounts;
     if (needsCounts) shadowCounts = std::make_unique<NearNodeCounts>(shadowNear, shadowShape);
     if (needsEnvironmentMask) environmentCounts = std::make_unique<NearNodeCounts>(environmentNear, environmentShape);
+    std::string skyDirections;  // for the log line: what auto chose
     for (const auto& light : scene.lights) {
         auto cache = std::make_unique<LightCache>();
         if (const auto* sky = dynamic_cast<const EnvironmentLight*>(light.get())) {
+            skyDirections += (skyDirections.empty() ? "" : ", ") + std::to_string(environmentDirections(scene, *sky, settings));
             cache->kind = LightCache::Kind::Environment;
             cache->incident = Lattice<Rgb>(environmentShape.lo, environmentShape.spacing, environmentShape.dims);
             builder.gatherEnvironment(cache->incident, *sky, environmentNear, *environmentCounts);
@@ -417,8 +419,9 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
         out->caches_.push_back(std::move(cache));
     }
     out->seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    char text[160];
-    std::snprintf(text, sizeof text, "light caches: %zu lights, %s, built in %.3f s", scene.lights.size(),
+    char text[200];
+    std::snprintf(text, sizeof text, "light caches: %zu lights%s%s%s, %s, built in %.3f s", scene.lights.size(),
+                  skyDirections.empty() ? "" : " (sky directions ", skyDirections.c_str(), skyDirections.empty() ? "" : ")",
                   megabytes(double(out->bytes_)).c_str(), out->seconds_);
     context.log(LogLevel::Info, text);
     return out;
