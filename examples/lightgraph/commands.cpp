@@ -96,6 +96,7 @@ Loaded load(nlohmann::json scene, const std::string& where, const std::string& b
     check(lg_context_create(l.context.out()));
     check(lg_context_set_threads(l.context.get(), common.threads));
     progress.attach(l.context.get());
+    attachLogPrinter(l.context.get(), common.verbose);
     l.setup = prepareScene(l.context.get(), std::move(scene), options.overrides, where, baseDir);
     return l;
 }

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     CommonOptions common;
     const auto addCommon = [&](CLI::App* command) {
         command->add_flag("-q,--quiet", common.quiet, "No progress or summary");
-        command->add_flag("-v,--verbose", common.verbose, "Per-stage timing summary");
+        command->add_flag("-v,--verbose", common.verbose, "Per-stage timing summary and the library's info lines");
         command->add_option("--threads", common.threads, "Worker threads (0 = all)")->check(CLI::Range(0, 4096));
     };
 

@@ -37,3 +37,17 @@ void ProgressPrinter::report(const char* stage, double fraction) {
                  kWidth - filled, "", fraction * 100, eta);
     if (fraction >= 1) std::fprintf(stderr, "\n");
 }
+
+namespace {
+void printLog(void* user, int32_t level, const char* message) {
+    const bool terminal = user != nullptr;
+    const char* kind = level >= LG_LOG_ERROR ? "error" : level >= LG_LOG_WARNING ? "warning" : "info";
+    std::fprintf(stderr, "%slightgraph: %s: %s\n", terminal ? "\r\033[K" : "", kind, message);
+}
+}  // namespace
+
+void attachLogPrinter(lg_context* context, bool verbose) {
+    static int terminalMarker = 0;  // a non-null user pointer says "stderr is a terminal"
+    lg_context_set_log_callback(context, &printLog, isatty(STDERR_FILENO) ? &terminalMarker : nullptr,
+                                verbose ? LG_LOG_INFO : LG_LOG_WARNING);
+}

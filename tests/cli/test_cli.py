@@ -370,6 +370,24 @@ def test_render_in_acescg_from_the_scene_or_the_command_line(tmp_path):
     assert unknown.returncode == 2 and "color_config" in unknown.stderr
 
 
+@needs_aces
+def test_library_warnings_reach_stderr_and_info_lines_need_verbose(tmp_path):
+    """The library's log lines reach the command line's user: a light colour that the working
+    space cannot hold (an ACES2065-1 primary outside ACEScg) is clamped with a warning on
+    stderr, even with -q; info lines (the light caches') only with -v."""
+    lights = [{"type": "distant", "direction": [0.5, -1, -0.3], "intensity": 3.0,
+               "color": [0.0, 0.0, 1.0], "color_space": "ACES2065-1"}]
+    scene = write_scene(tmp_path, dict(SMALL_CLOUD, lights=lights, color_config=str(ACES),
+                                       multiple_scattering={"enabled": False}))
+    quiet = run("render", scene, "-o", tmp_path / "q.exr", "-q")
+    assert quiet.returncode == 0, quiet.stderr
+    assert "lightgraph: warning:" in quiet.stderr and "was clamped" in quiet.stderr
+    assert "lightgraph: info:" not in quiet.stderr
+    verbose = run("render", scene, "-o", tmp_path / "v.exr", "-v")
+    assert verbose.returncode == 0, verbose.stderr
+    assert "lightgraph: info: light caches:" in verbose.stderr
+
+
 def test_params_lists_the_registry_and_matches_the_docs():
     text = run("params")
     assert text.returncode == 0
