@@ -603,7 +603,8 @@ LG_API lg_status lg_scene_write_light_caches(lg_context* context, const lg_scene
                                              const lg_params* params, const char* path);
 /* Reads light caches written by lg_scene_write_light_caches into `scene` (replacing any it has
  * of the same settings): renders and bakes whose cache settings are the file's then read them
- * bit for bit as if they had built them. Refused unless the file was written for this scene's
+ * bit for bit as if they had built them; one with other settings builds its own and logs a
+ * warning naming both (environment_cache_samples 0, auto, is a setting of its own). Refused unless the file was written for this scene's
  * density grid, lights and shadow medium (colours in its working space).
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL; built for another density grid, other lights or
  *   another shadow medium, the message says which; above the context's memory limit);

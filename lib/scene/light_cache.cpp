@@ -439,8 +439,17 @@ LightCaches::Shape LightCaches::shapeOf(const Scene& scene, const LightCacheSett
     return shape;
 }
 
+namespace {
+std::string describe(const LightCacheSettings& s) {
+    return "shadow_cache_resolution=" + std::to_string(s.resolution) +
+           " environment_cache_resolution=" + std::to_string(s.environmentResolution) +
+           " environment_cache_samples=" + std::to_string(s.environmentSamples);
+}
+}  // namespace
+
 void LightCacheStore::adopt(const LightCacheSettings& settings, std::shared_ptr<const LightCaches> caches) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (std::find(adopted_.begin(), adopted_.end(), settings) == adopted_.end()) adopted_.push_back(settings);
     kept_.erase(std::remove_if(kept_.begin(), kept_.end(), [&](const auto& kept) { return kept.first == settings; }),
                 kept_.end());
     if (kept_.size() >= kKept) kept_.erase(kept_.begin());
@@ -455,6 +464,12 @@ std::shared_ptr<const LightCaches> LightCacheStore::get(const Context& context, 
             std::rotate(kept_.begin() + long(i), kept_.begin() + long(i) + 1, kept_.end());  // now the newest
             return kept_.back().second;
         }
+    // Caches read from a file but built with other settings are not these: say so, or a user who
+    // keeps a cache file (the command line's render.light_cache) would rebuild on every run.
+    for (const LightCacheSettings& read : adopted_)
+        context.log(LogLevel::Warning, "light caches read from a file were built with " + describe(read) +
+                                           "; these are for " + describe(settings) +
+                                           " (0: auto): building them (write the file again to keep them)");
     if (kept_.size() >= kKept) kept_.erase(kept_.begin());  // release the oldest before building others
     kept_.emplace_back(settings, LightCaches::build(context, scene, settings));
     return kept_.back().second;

@@ -124,6 +124,7 @@ public:
 private:
     std::mutex mutex_;
     std::vector<std::pair<LightCacheSettings, std::shared_ptr<const LightCaches>>> kept_;  // newest last
+    std::vector<LightCacheSettings> adopted_;  // the settings of caches read from disk
 };
 
 }  // namespace lg

@@ -247,16 +247,19 @@ static void log_callback_receives_messages(void** state) {
     lg_context_release(c);
 }
 
-/* Counts the log lines that say light caches were built, and those that say they were read. */
+/* Counts the log lines that say light caches were built, those that say they were read, and the
+ * warnings that caches read from a file had other settings than a call's. */
 typedef struct cache_log {
-    int built, read;
+    int built, read, mismatched;
 } cache_log;
 
 static void count_cache_lines(void* user, int32_t level, const char* message) {
     cache_log* log = (cache_log*)user;
-    (void)level;
     if (strstr(message, "light caches:") && strstr(message, "built in")) ++log->built;
     if (strstr(message, "light caches:") && strstr(message, "read from")) ++log->read;
+    if (level == LG_LOG_WARNING && strstr(message, "read from a file were built with") &&
+        strstr(message, "shadow_cache_resolution=48") && strstr(message, "shadow_cache_resolution=40"))
+        ++log->mismatched;
 }
 
 static lg_scene* scene_with(lg_context* c, lg_volume* volume, lg_light* const* scene_lights, double density_scale) {
@@ -279,7 +282,7 @@ static void light_caches_round_trip_through_a_file(void** state) {
     lg_scene *fresh, *thicker, *relit, *elsewhere;
     lg_light* moved[2];
     lg_volume* smaller = NULL;
-    cache_log log = {0, 0};
+    cache_log log = {0, 0, 0};
     FILE* f;
     (void)state;
     snprintf(path, sizeof path, "%s/light_caches.vdb", test_tmp_dir());
@@ -297,10 +300,13 @@ static void light_caches_round_trip_through_a_file(void** state) {
     assert_true(same_image(&built, &read));
     assert_int_equal(log.read, 1);
     assert_int_equal(log.built, 0);
-    /* Other cache settings are not the file's: that render builds its own. */
+    assert_int_equal(log.mismatched, 0);
+    /* Other cache settings are not the file's: that render builds its own, with a warning that
+     * names both settings (a kept file would otherwise be rebuilt from on every run unawares). */
     LG_CHECK(lg_params_set_int(params, "shadow_cache_resolution", 40));
     test_render(c, fresh, camera, params, &read);
     assert_int_equal(log.built, 1);
+    assert_int_equal(log.mismatched, 1);
 
     /* Another shadow medium, other lights, another density grid: refused, saying which. */
     thicker = scene_with(c, cloud, lights, 7);
