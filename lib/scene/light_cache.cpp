@@ -346,15 +346,23 @@ std::string megabytes(double bytes) {
 
 int environmentDirections(const Scene& scene, const EnvironmentLight& sky, const LightCacheSettings& settings) {
     if (settings.environmentSamples > 0) return settings.environmentSamples;
-    // Each light's unshadowed fluence at the volume's centre: a sky's ∫L dω, a distant light's
-    // irradiance, a point light's intensity / d².
-    const Vec3 centre = (scene.volume->boundsMin() + scene.volume->boundsMax()) * 0.5;
+    // Each light's unshadowed fluence over the volume, the mean at its box's centre and corners:
+    // a sky's ∫L dω, a distant light's irradiance, a point light's intensity / d² (which the
+    // corners keep finite for a light inside the volume).
+    const Vec3 lo = scene.volume->boundsMin(), hi = scene.volume->boundsMax();
+    std::vector<Vec3> points{(lo + hi) * 0.5};
+    for (int corner = 0; corner < 8; ++corner)
+        points.push_back({corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y, corner & 4 ? hi.z : lo.z});
     double total = 0;
     for (const auto& light : scene.lights) {
-        const auto* environment = dynamic_cast<const EnvironmentLight*>(light.get());
-        total += environment ? environment->integral().luminance() : light->sample(centre, 0.5f, 0.5f).value.luminance();
+        if (const auto* environment = dynamic_cast<const EnvironmentLight*>(light.get())) {
+            total += environment->integral().luminance();
+            continue;
+        }
+        for (const Vec3& x : points) total += light->sample(x, 0.5f, 0.5f).value.luminance() / double(points.size());
     }
-    const double share = total > 0 ? sky.integral().luminance() / total : 1.0;
+    double share = sky.integral().luminance() / total;
+    if (!(share >= 0 && share <= 1)) share = std::isinf(total) ? 0.0 : 1.0;  // a light at a corner; no light
     const double directions = kEnvironmentDirectionsMax * std::pow(share, 1.0 / kEnvironmentQuadratureOrder);
     return std::clamp(int(std::lround(directions)), kEnvironmentDirectionsMin, kEnvironmentDirectionsMax);
 }
