@@ -38,9 +38,9 @@ def main() -> None:
         alpha = images["beauty"][..., 3]
         flip_map, flip_mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(full, dtype=np.float32),
                                                          np.ascontiguousarray(images["beauty"][..., :3], dtype=np.float32),
-                                                         "HDR")
-        flip_map = np.asarray(flip_map)
-        if flip_map.ndim == 3:  # flip_evaluator returns the error map replicated over three channels
+                                                         "HDR", applyMagma=False)
+        flip_map = np.asarray(flip_map)  # the error itself: by default the map comes colour-mapped (magma)
+        if flip_map.ndim == 3:
             flip_map = flip_map[..., 0]
         ours_ss, ours_ms = images["single"].mean(-1), images["multiple"].mean(-1)
         ref_full, ref_ss = full.mean(-1), single.mean(-1)
