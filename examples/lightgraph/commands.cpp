@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <new>
 #include <vector>
@@ -39,12 +40,8 @@ std::string defaultExr(const std::string& scenePath) {
 std::string previewPathFor(const RenderOptions& options, const std::string& scenePreview, const std::string& exr) {
     if (!options.previewPath.empty()) return options.previewPath;
     if (scenePreview.empty() || options.exrPath.empty()) return scenePreview;
-    const size_t slash = scenePreview.find_last_of('/'), dot = scenePreview.find_last_of('.');
-    const std::string extension =
-        dot != std::string::npos && (slash == std::string::npos || dot > slash) ? scenePreview.substr(dot) : ".png";
-    const size_t exrSlash = exr.find_last_of('/'), exrDot = exr.find_last_of('.');
-    const bool exrHasExtension = exrDot != std::string::npos && (exrSlash == std::string::npos || exrDot > exrSlash);
-    return (exrHasExtension ? exr.substr(0, exrDot) : exr) + extension;
+    std::string extension = std::filesystem::path(scenePreview).extension().string();
+    return std::filesystem::path(exr).replace_extension(extension.empty() ? ".png" : extension).string();
 }
 
 // A grid file (.vdb) can be written at `path`: its directory exists and is writable.

@@ -226,7 +226,7 @@ public:
         });
     }
 
-    // An environment light: a fixed set of directions (importance-sampled by the light through a
+    // An environment light: `count` fixed directions (importance-sampled by the light through a
     // 2D Fibonacci lattice; a distant light's radiance does not depend on the point), each swept
     // over the lattice like a distant light, its transmittance added at every node. One sweep per
     // direction costs about one pass over the lattice, where a march per node and direction
@@ -234,10 +234,9 @@ public:
     // The directions estimate the share of the sky's light that arrives; its total ∫ L dω is
     // known exactly, so an unshadowed node gets it exactly whatever the number of directions.
     // Only the nodes near the density (the ones lookups read) are summed; the others stay 0.
-    void gatherEnvironment(Lattice<Rgb>& incident, const EnvironmentLight& light, const std::vector<uint8_t>& near,
-                           const NearNodeCounts& nearCounts) {
+    void gatherEnvironment(Lattice<Rgb>& incident, const EnvironmentLight& light, int count,
+                           const std::vector<uint8_t>& near, const NearNodeCounts& nearCounts) {
         const Rgb& sigmaT = scene_.shading.extinction;
-        const int count = environmentDirections(scene_, light, settings_);
         const int dims[3] = {incident.dim(0), incident.dim(1), incident.dim(2)};
         const double lo[3] = {incident.lo(0), incident.lo(1), incident.lo(2)};
         Lattice<float> depth(lo, incident.spacing(), dims);
@@ -410,10 +409,11 @@ std::shared_ptr<const LightCaches> LightCaches::build(const Context& context, co
     for (const auto& light : scene.lights) {
         auto cache = std::make_unique<LightCache>();
         if (const auto* sky = dynamic_cast<const EnvironmentLight*>(light.get())) {
-            skyDirections += (skyDirections.empty() ? "" : ", ") + std::to_string(environmentDirections(scene, *sky, settings));
+            const int directions = environmentDirections(scene, *sky, settings);
+            skyDirections += (skyDirections.empty() ? "" : ", ") + std::to_string(directions);
             cache->kind = LightCache::Kind::Environment;
             cache->incident = Lattice<Rgb>(environmentShape.lo, environmentShape.spacing, environmentShape.dims);
-            builder.gatherEnvironment(cache->incident, *sky, environmentNear, *environmentCounts);
+            builder.gatherEnvironment(cache->incident, *sky, directions, environmentNear, *environmentCounts);
             out->bytes_ += cache->incident.bytes();
         } else {
             cache->depth = Lattice<float>(shadowShape.lo, shadowShape.spacing, shadowShape.dims);

@@ -1,0 +1,62 @@
+"""HDR-FLIP inside the volume (alpha > 0.01) and outside it, for LightGraph at b = 0 and b = 1 and
+for Mitsuba, against the cached references of `make bench-trade`: where FLIP's error is ours
+(inside: it does not fall with our samples, only with b) and where it is the reference's noise
+(the fringe). The figures of docs/trade.md ("HDR-FLIP: the whole image's is fringe-limited, the
+volume's is our multiple scattering's bias"): the study scenes at 480×270 / 324×432, λ = 25,
+defaults. Columns: the whole image's mean FLIP, the mean over alpha > 0.01 (ours at b = 0, 4 spp
+sets the mask), and the outside pixels' share of the whole mean.
+
+    .venv/bin/python bench/trade/flip_inside.py [cloud plume fire thick]
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import flip_evaluator
+import numpy as np
+
+import lightgraph as lg
+from lightgraph import mitsuba as lgmi
+import scenes
+
+
+def flip_map(test: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """FLIP's per-pixel error (applyMagma=False: by default the map comes colour-mapped)."""
+    error, _, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
+                                          np.ascontiguousarray(test, dtype=np.float32), "HDR", applyMagma=False)
+    return np.asarray(error)[..., 0]
+
+
+def main() -> None:
+    names = sys.argv[1:] or ["cloud", "plume"]
+    cache = scenes.ROOT / "bench" / "out" / "trade" / "cache"
+    ctx = lg.Context()
+    for name in names:
+        study = scenes.studies(1.5)[name]
+        scene, camera = study.build(ctx)
+        w, h = study.size
+        reference = scenes.reference(study, scene, camera, study.reference_spp, -1, cache)["mean"]
+        msg = lg.Msg.bake(lg.Graph(scene, iterations=25, context=ctx), context=ctx)
+        print(f"{name} {w}x{h}: FLIP whole / inside (alpha > 0.01) / outside's share of the whole")
+        mask = None
+        runs = [("LightGraph", b, spp) for b, spp in ((0, 4), (0, 64), (1, 64), (1, 256))]
+        runs += [("Mitsuba", None, spp) for spp in (16, 64, 256)]
+        for renderer, bounces, spp in runs:
+            start = time.perf_counter()
+            if renderer == "LightGraph":
+                beauty = lg.render(scene, camera, w, h, aovs=("beauty",), msg=msg, samples=spp, ms_bounces=bounces,
+                                   context=ctx)["beauty"]
+                if mask is None:
+                    mask = beauty[..., 3] > 0.01
+                image, setting = beauty[..., :3], f"b = {bounces}, {spp} spp"
+            else:
+                image, setting = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7), f"{spp} spp"
+            seconds = time.perf_counter() - start
+            error = flip_map(image, reference)
+            print(f"  {renderer:10s} {setting:16s} {seconds:7.2f} s  {error.mean():.4f} / {error[mask].mean():.4f} / "
+                  f"{error[~mask].sum() / error.size:.4f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
