@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import sys
 
-import flip_evaluator
 import numpy as np
 
 import lightgraph as lg
@@ -36,12 +35,7 @@ def main() -> None:
         msg = lg.Msg.bake(lg.Graph(scene, iterations=25, context=ctx), context=ctx)
         images = lg.render(scene, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg, samples=4, context=ctx)
         alpha = images["beauty"][..., 3]
-        flip_map, flip_mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(full, dtype=np.float32),
-                                                         np.ascontiguousarray(images["beauty"][..., :3], dtype=np.float32),
-                                                         "HDR", applyMagma=False)
-        flip_map = np.asarray(flip_map)  # the error itself: by default the map comes colour-mapped (magma)
-        if flip_map.ndim == 3:
-            flip_map = flip_map[..., 0]
+        flip_map, flip_mean = scenes.flip_map(images["beauty"][..., :3], full)
         ours_ss, ours_ms = images["single"].mean(-1), images["multiple"].mean(-1)
         ref_full, ref_ss = full.mean(-1), single.mean(-1)
         inside = np.broadcast_to((alpha > 0.01)[..., None], full.shape)
@@ -60,8 +54,7 @@ def main() -> None:
                         f"{(ref_full[band] > 0).mean():7.3f} {flip_map[band].mean():6.3f} "
                         f"{flip_map[band].sum() / flip_map.sum():10.3f}")
         corrected = images["single"] + oracle
-        oracle_flip = flip_evaluator.evaluate(np.ascontiguousarray(full, dtype=np.float32),
-                                              np.ascontiguousarray(corrected, dtype=np.float32), "HDR")[1]
+        oracle_flip = scenes.flip_map(corrected, full)[1]
         print(f"{name} {w}x{h}: HDR-FLIP {flip_mean:.4f}, full error inside "
               f"{scenes.error(images['beauty'][..., :3], reference, inside):.4f}; with the per-band oracle "
               f"{oracle_flip:.4f}, {scenes.error(corrected, reference, inside):.4f}")

@@ -13,19 +13,11 @@ from __future__ import annotations
 import sys
 import time
 
-import flip_evaluator
 import numpy as np
 
 import lightgraph as lg
 from lightgraph import mitsuba as lgmi
 import scenes
-
-
-def flip_map(test: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """FLIP's per-pixel error (applyMagma=False: by default the map comes colour-mapped)."""
-    error, _, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
-                                          np.ascontiguousarray(test, dtype=np.float32), "HDR", applyMagma=False)
-    return np.asarray(error)[..., 0]
 
 
 def main() -> None:
@@ -53,7 +45,7 @@ def main() -> None:
             else:
                 image, setting = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7), f"{spp} spp"
             seconds = time.perf_counter() - start
-            error = flip_map(image, reference)
+            error, _ = scenes.flip_map(image, reference)
             print(f"  {renderer:10s} {setting:16s} {seconds:7.2f} s  {error.mean():.4f} / {error[mask].mean():.4f} / "
                   f"{error[~mask].sum() / error.size:.4f}", flush=True)
 

@@ -106,6 +106,16 @@ def error(image: np.ndarray, ref: Dict[str, np.ndarray], mask: np.ndarray | None
     return float(np.sqrt(max(diff2.mean(), 0.0)) / max(mean.mean(), 1e-30))
 
 
+def flip_map(test: np.ndarray, reference: np.ndarray) -> Tuple[np.ndarray, float]:
+    """HDR-FLIP's per-pixel error of `test` against `reference` (applyMagma=False: by default
+    flip_evaluator returns the map colour-mapped) and its mean."""
+    import flip_evaluator
+
+    error, mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
+                                             np.ascontiguousarray(test, dtype=np.float32), "HDR", applyMagma=False)
+    return np.asarray(error)[..., 0], float(mean)
+
+
 def noise_floor(ref: Dict[str, np.ndarray], mask: np.ndarray | None = None) -> float:
     """The reference's own relative RMSE (what the error above has removed)."""
     var, mean = (ref["variance"], ref["mean"]) if mask is None else (ref["variance"][mask], ref["mean"][mask])

@@ -31,11 +31,7 @@ import scenes
 
 
 def flip(test: np.ndarray, reference: np.ndarray) -> float:
-    import flip_evaluator
-
-    _, mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
-                                         np.ascontiguousarray(test, dtype=np.float32), "HDR")
-    return float(mean)
+    return scenes.flip_map(test, reference)[1]
 
 
 def metrics(image, ref, mask):
