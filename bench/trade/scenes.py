@@ -3,6 +3,7 @@ heterogeneous medium has no volume emission), and the path-traced references, ca
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 from dataclasses import dataclass
@@ -64,15 +65,18 @@ def thick(ctx, albedo: float = 0.99):
 
 def studies(scale: float = 1.0) -> Dict[str, Study]:
     """The study at `scale` × 320×180 (cloud, thick) and 216×288 (plume, fire): 1.5 gives the
-    480×270 frames of docs/trade.md. Reference spp per scene: Mitsuba's cost per sample grows with
-    the global majorant and the path length (thick: ~6x the cloud's)."""
+    480×270 frames of docs/trade.md. Reference spp per scene: 2048, the thick cloud 1024 (Mitsuba's
+    cost per sample grows with the global majorant and the path length: thick ~4x the cloud's).
+    HDR-FLIP cannot remove a reference's noise, so these are higher than RMSE alone needs: against
+    the plume's former 256-spp reference our b = 0 frame scored FLIP 0.078, against 2048 spp 0.065
+    (docs/trade.md)."""
     def size(w, h):
         return max(8, round(w * scale)), max(8, round(h * scale))
 
-    return {"cloud": Study("cloud", size(320, 180), cloud, 1024),
-            "plume": Study("plume", size(216, 288), plume, 256),
-            "fire": Study("fire", size(216, 288), fire, 512),
-            "thick": Study("thick", size(320, 180), thick, 256)}
+    return {"cloud": Study("cloud", size(320, 180), cloud, 2048),
+            "plume": Study("plume", size(216, 288), plume, 2048),
+            "fire": Study("fire", size(216, 288), fire, 2048),
+            "thick": Study("thick", size(320, 180), thick, 1024)}
 
 
 def reference(study: Study, scene, camera, spp: int, max_depth: int, cache: Path) -> Dict[str, np.ndarray]:
@@ -106,14 +110,34 @@ def error(image: np.ndarray, ref: Dict[str, np.ndarray], mask: np.ndarray | None
     return float(np.sqrt(max(diff2.mean(), 0.0)) / max(mean.mean(), 1e-30))
 
 
-def flip_map(test: np.ndarray, reference: np.ndarray) -> Tuple[np.ndarray, float]:
+def flip_map(test: np.ndarray, reference: np.ndarray, parameters: Dict | None = None) -> Tuple[np.ndarray, float]:
     """HDR-FLIP's per-pixel error of `test` against `reference` (applyMagma=False: by default
-    flip_evaluator returns the map colour-mapped) and its mean."""
+    flip_evaluator returns the map colour-mapped) and its mean; `parameters` as flip_evaluator's
+    (None: its automatic exposure range)."""
     import flip_evaluator
 
     error, mean, _ = flip_evaluator.evaluate(np.ascontiguousarray(reference, dtype=np.float32),
-                                             np.ascontiguousarray(test, dtype=np.float32), "HDR", applyMagma=False)
+                                             np.ascontiguousarray(test, dtype=np.float32), "HDR", applyMagma=False,
+                                             parameters=parameters or {})
     return np.asarray(error)[..., 0], float(mean)
+
+
+def flip_object_exposures(reference: np.ndarray, mask: np.ndarray) -> Tuple[Dict, Dict]:
+    """HDR-FLIP's exposure range by its own rule with the median luminance taken over the object's
+    pixels (`mask`) instead of the whole image's. FLIP compares tone-mapped copies from
+    log2(x_max / max Y) to log2(x_max / median Y) stops; with a black background the median is 0
+    and the range runs to +24 stops, where the volume is white and only the faint fringe and
+    background pixels (the reference's sparse noise there) still differ. Returns those parameters
+    and FLIP's automatic ones."""
+    import flip_evaluator
+
+    reference = np.ascontiguousarray(reference, dtype=np.float32)
+    _, _, automatic = flip_evaluator.evaluate(reference, reference, "HDR", applyMagma=False)
+    luminance = reference @ np.array([0.2126, 0.7152, 0.0722], dtype=np.float32)
+    x_max = automatic["startExposure"] + math.log2(float(luminance.max()))
+    stop = max(x_max - math.log2(max(float(np.median(luminance[mask])), 1e-30)), automatic["startExposure"])
+    return ({"startExposure": automatic["startExposure"], "stopExposure": stop,
+             "numExposures": max(2, math.ceil(stop - automatic["startExposure"]))}, automatic)
 
 
 def noise_floor(ref: Dict[str, np.ndarray], mask: np.ndarray | None = None) -> float:

@@ -12,8 +12,10 @@ reference's own noise removed; the ratio of mean energies; HDR-FLIP; single and 
 scattering separately. Output: docs/trade.png, bench/out/trade/results.json and
 bench/out/trade/trade-table.md (the tables of docs/trade.md's "All runs").
 
-    .venv/bin/python bench/trade/trade.py              # defaults: ~25 minutes here with cached references
+    .venv/bin/python bench/trade/trade.py              # defaults: ~11 minutes here with cached references
     .venv/bin/python bench/trade/trade.py --quick      # a smoke run (small images, few settings)
+    .venv/bin/python bench/trade/trade.py --defaults-only --set probes=65536 --out /tmp/variant
+                                                       # a variant of the defaults against the same references
 """
 from __future__ import annotations
 
@@ -30,8 +32,8 @@ from lightgraph import mitsuba as lgmi
 import scenes
 
 
-def flip(test: np.ndarray, reference: np.ndarray) -> float:
-    return scenes.flip_map(test, reference)[1]
+def flip(test: np.ndarray, reference: np.ndarray, parameters=None) -> float:
+    return scenes.flip_map(test, reference, parameters)[1]
 
 
 def metrics(image, ref, mask):
@@ -65,30 +67,39 @@ def run_scene(ctx, study, args, cache):
     ms_ref = {"mean": full["mean"] - single["mean"], "variance": full["variance"] + single["variance"]}
     alpha = lg.render(scene, camera, w, h, aovs=("beauty",), samples=4, context=ctx)["beauty"][..., 3]
     mask = np.broadcast_to((alpha > 0.01)[..., None], full["mean"].shape)
+    # HDR-FLIP twice: with its automatic exposure range, and with that range's upper end from the
+    # object's median luminance (scenes.flip_object_exposures: on a black background the automatic
+    # one runs to +24 stops).
+    exposures, automatic = scenes.flip_object_exposures(full["mean"], alpha > 0.01)
+
+    def flips(image):
+        return {"flip": flip(image, full["mean"]), "flip_object": flip(image, full["mean"], exposures)}
     result = {"scene": study.name, "size": [w, h], "ref_spp": ref_spp,
               "reference_seconds": float(full["seconds"]),
               "reference_noise": scenes.noise_floor(full), "reference_noise_inside": scenes.noise_floor(full, mask),
-              "ms_fraction": float(ms_ref["mean"].mean() / full["mean"].mean()), "mitsuba": [], "ours": []}
+              "ms_fraction": float(ms_ref["mean"].mean() / full["mean"].mean()),
+              "flip_exposures": exposures, "flip_automatic_stop": automatic["stopExposure"], "mitsuba": [], "ours": []}
 
     for spp in args.spp:
         start = time.perf_counter()
         image = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7)
         seconds = time.perf_counter() - start
         run = {"spp": spp, "seconds": seconds, "full": metrics(image, full, mask),
-               "multiple": metrics(image - single["mean"], ms_ref, mask), "flip": flip(image, full["mean"])}
+               "multiple": metrics(image - single["mean"], ms_ref, mask), **flips(image)}
         result["mitsuba"].append(run)
         print(f"  mitsuba spp {spp:4d}: {seconds:7.2f} s  error {run['full']['error']:.4f} "
-              f"(inside {run['full']['error_inside']:.4f})  FLIP {run['flip']:.4f}", flush=True)
+              f"(inside {run['full']['error_inside']:.4f})  FLIP {run['flip']:.4f} (object exposures "
+              f"{run['flip_object']:.4f})", flush=True)
 
     def ours(iterations, k, bounces, samples):
         # Every run is a whole frame from a new scene: its light caches (built by the first call
         # that needs them) are counted, as in a render of one frame, not reused from an earlier run.
         start = time.perf_counter()
         frame = lg.Scene(scene.volume, scene.lights, context=ctx, **scene.shading)
-        graph = lg.Graph(frame, iterations=iterations, context=ctx)
+        graph = lg.Graph(frame, iterations=iterations, context=ctx, **args.graph_settings)
         graph_seconds = time.perf_counter() - start
         start = time.perf_counter()
-        msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx)
+        msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx, **args.msg_settings)
         bake_seconds = time.perf_counter() - start
         start = time.perf_counter()
         images = lg.render(frame, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
@@ -100,18 +111,21 @@ def run_scene(ctx, study, args, cache):
                "seconds": seconds, "graph_seconds": graph_seconds, "bake_seconds": bake_seconds,
                "render_seconds": render_seconds, "full": metrics(beauty, full, mask),
                "single": metrics(images["single"], single, mask),
-               "multiple": metrics(images["multiple"], ms_ref, mask), "flip": flip(beauty, full["mean"]),
+               "multiple": metrics(images["multiple"], ms_ref, mask), **flips(beauty),
                "estimated_error": msg.quality("estimated_error"), "probe_seconds": msg.quality("seconds")}
         run["equal_error_speedup"] = equal_error_time(result["mitsuba"], run["full"]["error"]) / seconds
         run["equal_error_speedup_inside"] = equal_error_time(
             result["mitsuba"], run["full"]["error_inside"], lambda r: r["full"]["error_inside"]) / seconds
         run["equal_flip_speedup"] = equal_error_time(result["mitsuba"], run["flip"], lambda r: r["flip"]) / seconds
+        run["equal_flip_object_speedup"] = equal_error_time(
+            result["mitsuba"], run["flip_object"], lambda r: r["flip_object"]) / seconds
         result["ours"].append(run)
         print(f"  ours λ {iterations:4d} k {k} b {bounces} spp {samples:3d}: {seconds:7.2f} s  error "
               f"{run['full']['error']:.4f} (inside {run['full']['error_inside']:.4f}; MS inside "
               f"{run['multiple']['error_inside']:.4f}, MS energy x{run['multiple']['energy_ratio']:.3f})  FLIP "
               f"{run['flip']:.4f}  speedup {run['equal_error_speedup']:.2f} (inside "
-              f"{run['equal_error_speedup_inside']:.2f}, FLIP {run['equal_flip_speedup']:.2f})", flush=True)
+              f"{run['equal_error_speedup_inside']:.2f}, FLIP {run['equal_flip_speedup']:.2f}, object exposures "
+              f"{run['equal_flip_object_speedup']:.2f})", flush=True)
 
     for iterations in args.iterations:
         for k in args.kernel_points:
@@ -155,6 +169,14 @@ def plot(results, path):
     fig.savefig(path, dpi=110)
 
 
+def exposure_note(result) -> str:
+    e = result.get("flip_exposures")
+    if not e:
+        return ""
+    return (f"; HDR-FLIP's object exposures {e['startExposure']:+.1f} to {e['stopExposure']:+.1f} stops, "
+            f"its automatic ones to {result.get('flip_automatic_stop', float('nan')):+.1f}")
+
+
 def table(results, args):
     lines = [f"Generated by `bench/trade/trade.py` ({'quick' if args.quick else 'default'} settings) with "
              f"liblightgraph {lg.__version__}; plot: `docs/trade.png`. Errors are relative RMSE against the "
@@ -162,12 +184,13 @@ def table(results, args):
     for result in results:
         lines += [f"### {result['scene']} ({result['size'][0]}×{result['size'][1]}, reference {result['ref_spp']} spp "
                   f"in {result['reference_seconds']:.0f} s, its noise {result['reference_noise']:.3f}; multiple "
-                  f"scattering is {100 * result['ms_fraction']:.0f}% of the energy)", "",
-                  "| renderer | setting | seconds | error | inside | energy ratio | FLIP | SS error | MS error (inside) | MS energy ratio | bake's estimate | speedup: RMSE (inside) / FLIP |",
+                  f"scattering is {100 * result['ms_fraction']:.0f}% of the energy{exposure_note(result)})", "",
+                  "| renderer | setting | seconds | error | inside | energy ratio | FLIP (object exposures) | SS error | MS error (inside) | MS energy ratio | bake's estimate | speedup: RMSE (inside) / FLIP (object exposures) |",
                   "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
         for r in result["mitsuba"]:
             lines.append(f"| Mitsuba | {r['spp']} spp | {r['seconds']:.2f} | {r['full']['error']:.4f} | "
-                         f"{r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | {r['flip']:.4f} | – | "
+                         f"{r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | {r['flip']:.4f} "
+                         f"({r.get('flip_object', float('nan')):.4f}) | – | "
                          f"{r['multiple']['error']:.4f} ({r['multiple']['error_inside']:.4f}) | "
                          f"{r['multiple']['energy_ratio']:.3f} | – | – |")
         for r in result["ours"]:
@@ -176,11 +199,13 @@ def table(results, args):
                 setting += f", b={r['ms_bounces']}, {r['samples']} spp"
             lines.append(f"| LightGraph | {setting} | {r['seconds']:.2f} | "
                          f"{r['full']['error']:.4f} | {r['full']['error_inside']:.4f} | {r['full']['energy_ratio']:.3f} | "
-                         f"{r['flip']:.4f} | {r['single']['error']:.4f} | {r['multiple']['error']:.4f} "
+                         f"{r['flip']:.4f} ({r.get('flip_object', float('nan')):.4f}) | {r['single']['error']:.4f} | "
+                         f"{r['multiple']['error']:.4f} "
                          f"({r['multiple']['error_inside']:.4f}) | {r['multiple']['energy_ratio']:.3f} | "
                          f"{r.get('estimated_error', float('nan')):.3f} | {r['equal_error_speedup']:.2f} "
                          f"({r.get('equal_error_speedup_inside', float('nan')):.2f}) / "
-                         f"{r.get('equal_flip_speedup', float('nan')):.2f} |")
+                         f"{r.get('equal_flip_speedup', float('nan')):.2f} "
+                         f"({r.get('equal_flip_object_speedup', float('nan')):.2f}) |")
         lines.append("")
     return "\n".join(lines)
 
@@ -193,6 +218,10 @@ def main() -> None:
                              "anisotropic phase) at the same scale")
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
+    parser.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
+                        help="graph or msg parameters for our runs (e.g. probes=65536)")
+    parser.add_argument("--defaults-only", action="store_true",
+                        help="of our runs only λ = 25, k = 2, b = 0 at 4 spp (comparing --set variants)")
     parser.add_argument("--replot", type=Path, metavar="RESULTS_JSON",
                         help="only redraw the plot and table from a results.json of an earlier run")
     args = parser.parse_args()
@@ -205,8 +234,11 @@ def main() -> None:
         # The convergent knob: b traced bounces ending in the MSG, over samples per pixel.
         args.bounce_iterations, args.bounce_runs = 25, [(1, 4), (1, 16), (1, 64), (1, 256), (2, 64)]
     args.samples = 4
+    if args.defaults_only:
+        args.iterations, args.kernel_points, args.bounce_runs = [25], [2], []
     stem = "trade-quick" if args.quick else "trade"
-    target = args.out if args.quick else args.docs
+    # Variants and smoke runs plot beside their results, not over docs/trade.png.
+    target = args.out if args.quick or args.set or args.defaults_only else args.docs
     if args.replot:
         results = json.loads(args.replot.read_text())
         plot(results, target / f"{stem}.png")
@@ -216,6 +248,13 @@ def main() -> None:
     ctx = lg.Context()
     all_studies = scenes.studies(scale)
     import held_out  # its scenes share the study's sizes (320x180 or 216x288 at scale 1)
+
+    settings = held_out.parse_sets(args.set)
+    unknown = set(settings) - set(lg.parameters("graph")) - set(lg.parameters("msg"))
+    if unknown:
+        parser.error(f"not graph or msg parameters: {', '.join(sorted(unknown))}")
+    args.graph_settings = {k: v for k, v in settings.items() if k in lg.parameters("graph")}
+    args.msg_settings = {k: v for k, v in settings.items() if k in lg.parameters("msg")}
 
     for name, case in held_out.cases(scale).items():
         all_studies.setdefault(name, scenes.Study(case.name, case.size, case.build, case.reference_spp))
