@@ -39,7 +39,8 @@ bench: deps build
 	.venv/bin/python bench/shadow_cache.py
 	.venv/bin/python bench/light_cache_file.py
 
-# The speed-accuracy trade against Mitsuba 3 (docs/trade.md; about 15 minutes, references cached).
+# The speed-accuracy trade against Mitsuba 3 (docs/trade.md; about 11 minutes with the references
+# cached in bench/out/trade/cache, about 40 more to render them on a first run).
 bench-trade: deps build
 	scripts/install-python-binding.sh $(BUILD_DIR)
 	.venv/bin/python bench/trade/trade.py
