@@ -217,6 +217,8 @@ def main() -> None:
                         help="the study's scenes, or any of bench/trade/held_out.py's (e.g. cloud_g85, an "
                              "anisotropic phase) at the same scale")
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
+    parser.add_argument("--cache", type=Path, default=scenes.ROOT / "bench" / "out" / "trade" / "cache",
+                        help="where the Mitsuba references are cached (shared by every --out)")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
     parser.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",
                         help="graph or msg parameters for our runs (e.g. probes=65536)")
@@ -258,7 +260,7 @@ def main() -> None:
 
     for name, case in held_out.cases(scale).items():
         all_studies.setdefault(name, scenes.Study(case.name, case.size, case.build, case.reference_spp))
-    results = [run_scene(ctx, all_studies[name], args, args.out / "cache") for name in args.scenes]
+    results = [run_scene(ctx, all_studies[name], args, args.cache) for name in args.scenes]
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "results.json").write_text(json.dumps(results, indent=1))
     plot(results, target / f"{stem}.png")
