@@ -455,7 +455,8 @@ LG_API lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* v
 /* The density response g that the probes fitted: LG_MSG_RADIANCE and LG_MSG_EMISSION are the
  * raw grid times g(ρ), ρ the scaled density at the point; g is piecewise linear in ln ρ between
  * `count` knots (ln ρ increasing, factor ≥ 0) and constant beyond them; count 0 means g = 1.
- * For hosts that shade the raw grid themselves (the Blender add-on builds g from nodes). Call
+ * For hosts that shade the raw grid themselves (the contrast response of LG_MSG_RADIANCE is not
+ * among these knots: such a host leaves it out). Call
  * with NULL arrays to learn count, then with arrays of count floats each.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL msg or count). Since 0.2. */
 LG_API lg_status lg_msg_density_response(const lg_msg* msg, size_t* count, float* log_density, float* factor);
@@ -496,9 +497,13 @@ LG_API lg_status lg_msg_from_vertices(lg_context* context, const lg_scene* scene
  *                   the multiply scattered fluence the probes measured, before the density
  *                   response; without, the graph's diffused light (albedo-weighted once).
  *  LG_MSG_RADIANCE  the multiple-scattering source radiance S(x) = M(x) · albedo · scatter_tint ·
- *                   1/(4π) · clamp(ρ(x), 0, 1)^scatter_mask_power · g(ρ(x)) · scatter_scale, with ρ
- *                   the scaled, clamped density and g the density response
- *                   (lg_msg_density_response; 1 without calibration). lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
+ *                   1/(4π) · clamp(ρ(x), 0, 1)^scatter_mask_power · g(ρ(x)) · h(ρ(x)/ρ̄(x)) ·
+ *                   scatter_scale, with ρ the scaled, clamped density, g the density response
+ *                   (lg_msg_density_response; 1 without calibration) and h the contrast response
+ *                   of ρ over its mean ρ̄ across the grid's voxel around x (the msg
+ *                   parameter probe_contrast_knots; 1 without it; not exported: a host that shades
+ *                   the raw grid itself leaves it out, LG_MSG_EMISSION includes it).
+ *                   lg_render_tile adds T·(1 − e^{−σ_t Δ})·S per step, exactly
  *                   like an emitter of radiance S: use it where a host weights sources so.
  *  LG_MSG_EMISSION  the same as an emission coefficient per world length, σ_t(x) · S(x), for
  *                   hosts whose volume emission is per unit length (e.g. Cycles).

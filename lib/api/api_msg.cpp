@@ -334,7 +334,7 @@ lg_status lg_msg_read(lg_context* context, const lg_scene* scene, const char* pa
         require(path, "path");
         require(out, "out");
         auto handle = std::make_unique<lg_msg>();
-        handle->msg = lg::readMsg(scene->scene, path);
+        handle->msg = lg::readMsg(context->context, scene->scene, path);
         *out = handle.release();
     });
 }

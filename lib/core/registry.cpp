@@ -189,6 +189,11 @@ std::vector<ParamSpec> buildRegistry() {
         intParam("msg", "probe_density_knots", 8, 0, 64,
                  "Knots of the lookup's density response the probes fit (log-density, from the 2% to the "
                  "98% quantile of the probes' densities); 0 fits none."),
+        intParam("msg", "probe_contrast_knots", 8, 0, 64,
+                 "Knots of the lookup's contrast response the probes fit: a factor of the density over its "
+                 "mean across the MSG voxel (log contrast, from the 2% to the 98% quantile at the probes), "
+                 "so that multiple scattering does not follow the density into filaments and gaps finer "
+                 "than the grid; 0 fits none."),
         floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
         stringParam("msg", "phase_similarity", "off",

@@ -37,6 +37,7 @@ CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool e
         fail(Status::InvalidArgument, "parameter 'probe_weighting' is '" + weighting + "': use 'visible' or 'mass'");
     s.visibleWeighting = weighting == "visible";
     s.densityKnots = int(p.getInt("probe_density_knots"));
+    s.contrastKnots = int(p.getInt("probe_contrast_knots"));
     s.cutoff = float(p.getFloat("cutoff"));
     s.seed = uint32_t(p.getInt("seed"));
     return s;
@@ -511,6 +512,36 @@ double correctionKernelRadius(const Volume& volume, double probes, double kernel
     return std::cbrt(3 * activeVolume * kernelProbes / probes / (4 * kPi));
 }
 
+void attachMeanDensity(const Context& context, const Scene& scene, MsgGrid& grid) {
+    const double h = grid.grid->voxelSize().x();
+    std::vector<openvdb::Coord> voxels;
+    for (auto v = grid.grid->cbeginValueOn(); v; ++v)
+        if (v.isVoxelValue()) voxels.push_back(v.getCoord());
+    std::vector<float> mean(voxels.size());
+    const openvdb::FloatGrid& density = *scene.volume->grids().density;
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, voxels.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
+            const DensitySampler sampler(scene.volume->grids());
+            for (size_t i = range.begin(); i != range.end(); ++i) {
+                const openvdb::Vec3d centre = openvdb::Vec3d(voxels[i].x(), voxels[i].y(), voxels[i].z()) * h;
+                double sum = 0;
+                for (int a = -1; a <= 1; ++a)
+                    for (int b = -1; b <= 1; ++b)
+                        for (int c = -1; c <= 1; ++c) {
+                            const openvdb::Vec3d x = centre + openvdb::Vec3d(a, b, c) * (h / 3);
+                            sum += scene.shading.primaryDensity(sampler.sample(density.worldToIndex(x)));
+                        }
+                mean[i] = float(sum / 27);
+            }
+        });
+    });
+    auto out = openvdb::FloatGrid::create(0.0f);
+    out->setTransform(grid.grid->transform().copy());
+    auto accessor = out->getAccessor();
+    for (size_t i = 0; i < voxels.size(); ++i) accessor.setValue(voxels[i], mean[i]);
+    grid.meanDensity = out;
+}
+
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& raw, MsgGrid& grid,
                                const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
@@ -619,8 +650,49 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         refitResponse(response, hats, rho, fluence, predicted, base, settings.priorProbes);
     }
     for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
-    const Shrinkage shrink(fluence, graph, settings.priorProbes);
     report.response = response;
+
+    // The contrast response (CalibrationReport::contrast), fitted after the density response
+    // against the correction in space refitted around it in each round: the factor changes what
+    // each probe's lookup weighs, so the kernel sums of the lookup at the probes are retaken.
+    // graphSums: Σ w × the final lookup around each probe.
+    std::vector<Rgb> graphSums(n);
+    grid.meanDensity = nullptr;
+    DensityResponse contrast;
+    std::vector<float> contrastAt(n);
+    if (settings.contrastKnots >= 2) {
+        attachMeanDensity(context, lights, grid);
+        GridSampler mean(*grid.meanDensity);
+        for (size_t p = 0; p < n; ++p) {
+            const Vec3& x = probes.positions[p];
+            contrastAt[p] = rho[p] / std::max(mean.sample(openvdb::Vec3d(x.x, x.y, x.z) / h), 1e-30f);
+        }
+        contrast = initialResponse(contrastAt, settings.contrastKnots);
+    }
+    {
+        KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
+        if (!contrast.empty()) {
+            const KnotWeights hats(contrast, contrastAt);
+            std::vector<Rgb> lookup(n);
+            for (int round = 0; round < 3; ++round) {
+                for (size_t p = 0; p < n; ++p) lookup[p] = graph[p] * contrast(contrastAt[p]);
+                const Shrinkage local(fluence, lookup, settings.priorProbes);
+                gatherSums(context, lattice, probes.positions, [&](size_t q) { return lookup[q]; },
+                           [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
+                for (size_t p = 0; p < n; ++p)
+                    predicted[p] = (local(sums.fluence[p], graphSums[p]) * lookup[p]).luminance();
+                refitResponse(contrast, hats, contrastAt, fluence, predicted, graph, settings.priorProbes);
+            }
+            for (size_t p = 0; p < n; ++p) graph[p] = graph[p] * contrast(contrastAt[p]);
+            gatherSums(context, lattice, probes.positions, [&](size_t q) { return graph[q]; },
+                       [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
+        } else {
+            grid.meanDensity = nullptr;
+            for (size_t p = 0; p < n; ++p) graphSums[p] = sums.graph(p, response);
+        }
+    }
+    report.contrast = contrast;
+    const Shrinkage shrink(fluence, graph, settings.priorProbes);
 
     // Self-assessment: leave-one-out residuals at the probes as traced (luminance), net of their
     // own noise.
@@ -638,7 +710,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     std::vector<double> fitted(n), correctionNoise(n);
     for (size_t p = 0; p < n; ++p) {
         const float self = float(selfWeight[p]);
-        const Rgb own = shrink(sums.fluence[p] - fluence[p] * self, sums.graph(p, response) - graph[p] * self);
+        const Rgb own = shrink(sums.fluence[p] - fluence[p] * self, graphSums[p] - graph[p] * self);
         fitted[p] = (own * graph[p]).luminance();
         const double under = sums.fluence[p].luminance();
         correctionNoise[p] = under > 0 ? std::sqrt(sums.noise[p]) / under : 0.0;

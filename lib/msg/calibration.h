@@ -80,6 +80,7 @@ struct CalibrationSettings {
     double priorProbes = 4;    // weight, in probes, of the global ratio a local one shrinks to
     double step = 2;           // free-flight and shadow-ray step, in density voxels
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
+    int contrastKnots = 8;     // knots of the fitted contrast response (CalibrationReport::contrast; 0: none)
     bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
     float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
@@ -111,7 +112,18 @@ struct CalibrationReport {
     double msToSingle = 0;      // MS fluence / single-scattering (direct) fluence at the probes
     double seconds = 0;         // wall clock of probes and correction
     DensityResponse response;   // the lookup's density factor fitted with the grid's correction
+    // A factor of the lookup as a function of the density's contrast ρ / ρ̄, ρ̄ its mean over the
+    // MSG voxel around the point (MsgGrid::meanDensity), in the same piecewise-linear form (its
+    // "log density" is log ρ / ρ̄). Multiple scattering is smooth: it does not follow the density
+    // up into a filament denser than its surroundings or down into a gap, as the density mask and
+    // response (functions of ρ alone) make the lookup do. Empty: 1.
+    DensityResponse contrast;
 };
+
+// Sets grid.meanDensity: at each active voxel of the MSG, the mean primary density of `scene`
+// over the voxel (27 points), which the lookup's contrast response reads (trilinear) as ρ̄.
+// Deterministic: a bake and a read of its file compute the same grid.
+void attachMeanDensity(const Context& context, const Scene& scene, MsgGrid& grid);
 
 // The probes of one bake: positions and two independent estimates of the multiply scattered
 // fluence at each (per channel), and the direct (single-scattering) fluence there.

@@ -116,7 +116,7 @@ enum class MsgFile { Msg, WithVolume, WithEmission };
 void writeMsg(const Msg& msg, const std::string& path, MsgFile contents = MsgFile::Msg);
 // Reads an MSG written by writeMsg for `scene` (whose volume must have the bounds recorded).
 // Throws Io, Format, NotFound, InvalidArgument.
-std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path);
+std::shared_ptr<const Msg> readMsg(const Context& context, std::shared_ptr<const Scene> scene, const std::string& path);
 
 // Writes iteration `iteration` of a graph as an ASCII PLY: vertices (with received and
 // diffused light when `msg` has them) and edges (with their density depth).

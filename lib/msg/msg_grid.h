@@ -37,6 +37,9 @@ struct MsgGrid {
     };
     openvdb::Vec3SGrid::Ptr flux;
     std::vector<LowOrders> low;  // by light
+    // The mean primary density over each voxel (attachMeanDensity), with the bake's contrast
+    // response (CalibrationReport::contrast); null without it.
+    openvdb::FloatGrid::Ptr meanDensity;
     // The lights whose low orders are held apart, each with its own lobe: the first ones; the
     // light of any others counts with the higher orders. Each costs two grids on the MSG's voxels.
     static constexpr size_t kMaxLowOrderLights = 8;
@@ -67,10 +70,28 @@ struct MsgGrid {
         });
         return dense_.get();
     }
+    // meanDensity the same way (null without it, or where dense() is null).
+    const Lattice<float>* denseMeanDensity() const {
+        std::call_once(denseMeanOnce_, [this] {
+            if (!meanDensity || !dense()) return;
+            const Lattice<Rgb>& values = *dense();
+            const int dims[3] = {values.dim(0), values.dim(1), values.dim(2)};
+            const double origin[3] = {values.lo(0), values.lo(1), values.lo(2)};
+            auto lattice = std::make_unique<Lattice<float>>(origin, 1.0, dims);
+            const auto accessor = meanDensity->getConstAccessor();
+            const openvdb::Coord lo{int(origin[0]), int(origin[1]), int(origin[2])};
+            for (int k = 0; k < dims[2]; ++k)
+                for (int j = 0; j < dims[1]; ++j)
+                    for (int i = 0; i < dims[0]; ++i) lattice->at(i, j, k) = accessor.getValue(lo.offsetBy(i, j, k));
+            denseMean_ = std::move(lattice);
+        });
+        return denseMean_.get();
+    }
 
 private:
-    mutable std::once_flag denseOnce_;
+    mutable std::once_flag denseOnce_, denseMeanOnce_;
     mutable std::unique_ptr<Lattice<Rgb>> dense_;
+    mutable std::unique_ptr<Lattice<float>> denseMean_;
 };
 
 // How the points of a sampler's lookups come: along rays (the renderer), or in any order
@@ -86,10 +107,14 @@ public:
           density_(*msg.scene().volume->grids().density),
           denseDensity_(order == LookupOrder::Any ? msg.scene().volume->grids().denseDensity() : nullptr),
           densityTree_(msg.scene().volume->grids().density->constTree()), densityMap_(*msg.scene().volume->grids().density),
-          response_(msg.calibration.response), maskFloor_(maskFloor(response_)) {
+          response_(msg.calibration.response), contrast_(msg.calibration.contrast), maskFloor_(maskFloor(response_)) {
         if (!response_.empty()) {
             responseBelow_ = std::exp(response_.logDensity.front());
             responseAbove_ = std::exp(response_.logDensity.back());
+        }
+        if (msg.grid().meanDensity && !contrast_.empty()) {
+            denseMean_ = msg.grid().denseMeanDensity();
+            if (!denseMean_) mean_ = std::make_unique<GridSampler>(*msg.grid().meanDensity);
         }
         const Phase& phase = msg.scene().shading.phase;
         if (msg.grid().flux && !phase.isotropic()) {
@@ -112,22 +137,23 @@ public:
     // The multiply scattered fluence the grid stands for at a point of primary density rho
     // (scaled and clamped): the raw value under the density mask and the bake's fitted density
     // response, which restore the detail the coarse grid cannot hold.
-    Rgb fluence(Rgb raw, float rho) const {
+    // With the bake's contrast response, also its factor of ρ over the mean density around `world`.
+    Rgb fluence(Rgb raw, float rho, const openvdb::Vec3d& world) const {
         const Shading& s = msg_.scene().shading;
         const float mask = densityMask(rho, s.scatterMaskPower, maskFloor_, s.scatterMaskDensity);
-        return raw * (mask * response(rho));
+        return raw * (mask * response(rho) * contrast(rho, world));
     }
 
-    // The in-scattering source radiance: what lg_render_tile weights by T (1 - e^{-σ_t Δ}),
-    // scattered isotropically (without a direction, or with an isotropic phase).
-    Rgb radiance(Rgb raw, float rho) const {
+    // The in-scattering source radiance at `world`: what lg_render_tile weights by T
+    // (1 - e^{-σ_t Δ}), scattered isotropically (without a direction, or with an isotropic phase).
+    Rgb radiance(Rgb raw, float rho, const openvdb::Vec3d& world) const {
         const Shading& s = msg_.scene().shading;
-        return fluence(raw, rho) * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale);
+        return fluence(raw, rho, world) * s.albedo * s.scatterTint * float(kInv4Pi * s.scatterScale);
     }
     // The same seen along a camera ray of unit direction `view` at `world`: with an anisotropic
     // phase and the bake's flux grid, times the directional factor (MsgGrid::flux).
     Rgb radiance(Rgb raw, float rho, const openvdb::Vec3d& world, const Vec3& view) const {
-        const Rgb isotropic = radiance(raw, rho);
+        const Rgb isotropic = radiance(raw, rho, world);
         return flux_ ? isotropic * directional(world, view) : isotropic;
     }
     // That factor alone, for light scattered at `world` to travel along ω = −view (1 without the
@@ -152,9 +178,9 @@ public:
         const Rgb m = raw(world);
         if (quantity == MsgQuantity::Raw) return m;
         const openvdb::Vec3d index = densityMap_.position(toVec3(world));
-        if (!denseDensity_) return fromDensity(m, density_.sample(index), quantity);
+        if (!denseDensity_) return fromDensity(m, density_.sample(index), quantity, world);
         const openvdb::Coord ijk = openvdb::Coord::floor(index);
-        return fromDensity(m, denseDensity_->sample(denseDensity_->prefetch(ijk), ijk, index), quantity);
+        return fromDensity(m, denseDensity_->sample(denseDensity_->prefetch(ijk), ijk, index), quantity, world);
     }
 
     // lookup() at points 0..count-1 (positionAt(k), a world point; storeAt(k, value)), with the
@@ -186,7 +212,7 @@ public:
             for (size_t i = 0; i < n; ++i) {
                 const float rawDensity = denseDensity_ ? denseDensity_->sample(stencil[i], ijk[i], index[i])
                                                        : density_.sampleFound(leaf[i], ijk[i], index[i]);
-                storeAt(first + i, fromDensity(raw(world[i]), rawDensity, quantity));
+                storeAt(first + i, fromDensity(raw(world[i]), rawDensity, quantity, world[i]));
             }
         }
     }
@@ -200,11 +226,18 @@ private:
         if (rho >= responseAbove_) return response_.factor.back();
         return response_(rho);
     }
+    // The contrast response's factor at density rho and `world` (1 without it).
+    float contrast(float rho, const openvdb::Vec3d& world) const {
+        if (!denseMean_ && !mean_) return 1.0f;
+        const openvdb::Vec3d index = world * inverseVoxel_;
+        const float mean = denseMean_ ? denseMean_->sample(index.x(), index.y(), index.z()) : mean_->sample(index);
+        return contrast_(rho / std::max(mean, 1e-30f));
+    }
     // RADIANCE or EMISSION from the raw value and the raw density at the point.
-    Rgb fromDensity(Rgb m, float rawDensity, MsgQuantity quantity) const {
+    Rgb fromDensity(Rgb m, float rawDensity, MsgQuantity quantity, const openvdb::Vec3d& world) const {
         const Shading& s = msg_.scene().shading;
         const float rho = s.primaryDensity(rawDensity);
-        const Rgb source = radiance(m, rho);
+        const Rgb source = radiance(m, rho, world);
         if (quantity == MsgQuantity::Radiance) return source;
         return source * s.extinction * rho;  // emission coefficient per world length
     }
@@ -218,6 +251,9 @@ private:
     const openvdb::FloatTree& densityTree_;
     IndexMap densityMap_;  // the density's (linear) world -> index map, without a virtual call
     const DensityResponse& response_;
+    const DensityResponse& contrast_;
+    const Lattice<float>* denseMean_ = nullptr;  // the mean density's dense copy, else mean_ (or neither)
+    std::unique_ptr<GridSampler> mean_;
     float maskFloor_;  // densityMask's floor, once per sampler rather than an exp per lookup
     float responseBelow_ = 0, responseAbove_ = 0;  // the response's first and last knots, as densities
     std::unique_ptr<TrilinearSampler<openvdb::Vec3SGrid>> flux_;  // null: isotropic lookups

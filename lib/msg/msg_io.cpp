@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "lightgraph.h"
+#include "msg/calibration.h"
 #include "msg/msg_grid.h"
 #include "volume/vdb_access.h"
 #include "volume/vdb_layout.h"
@@ -93,11 +94,17 @@ void writeMsg(const Msg& msg, const std::string& path, MsgFile contents) {
     grid->insertMeta("lightgraph_graph_error", openvdb::DoubleMetadata(q.graphError));
     grid->insertMeta("lightgraph_ms_to_single", openvdb::DoubleMetadata(q.msToSingle));
     grid->insertMeta("lightgraph_probe_seconds", openvdb::DoubleMetadata(q.seconds));
-    std::ostringstream response;  // "log_density:factor ..." (the lookup's density response)
-    response << std::setprecision(9);
-    for (size_t k = 0; k < q.response.factor.size(); ++k)
-        response << (k ? " " : "") << q.response.logDensity[k] << ':' << q.response.factor[k];
-    grid->insertMeta("lightgraph_density_response", openvdb::StringMetadata(response.str()));
+    // "log_density:factor ..." (the lookup's density response; its contrast response likewise, in
+    // log contrast, whose mean density a read recomputes from the volume: attachMeanDensity).
+    const auto responseText = [](const DensityResponse& r) {
+        std::ostringstream out;
+        out << std::setprecision(9);
+        for (size_t k = 0; k < r.factor.size(); ++k) out << (k ? " " : "") << r.logDensity[k] << ':' << r.factor[k];
+        return out.str();
+    };
+    grid->insertMeta("lightgraph_density_response", openvdb::StringMetadata(responseText(q.response)));
+    if (!q.contrast.empty())
+        grid->insertMeta("lightgraph_contrast_response", openvdb::StringMetadata(responseText(q.contrast)));
     openvdb::GridPtrVec grids{grid};
     const auto named = [&](openvdb::GridBase::Ptr part, const char* name) {
         if (!part) return;
@@ -180,7 +187,7 @@ typename GridT::Ptr directionalGrid(const openvdb::GridBase::Ptr& base, const st
 
 }  // namespace
 
-std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std::string& path) {
+std::shared_ptr<const Msg> readMsg(const Context& context, std::shared_ptr<const Scene> scene, const std::string& path) {
     openvdb::initialize();
     openvdb::GridBase::Ptr base, fluxBase;
     std::vector<std::pair<openvdb::GridBase::Ptr, openvdb::GridBase::Ptr>> lowBases;  // share, flux by light
@@ -261,6 +268,10 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
             {directionalGrid<openvdb::FloatGrid>(lowBases[l].first, lowShareGridName(l), path, *grid,
                                                  [](float v) { return v >= 0 && v <= 1; }, "is not a share (outside [0, 1])"),
              directionalGrid<openvdb::Vec3SGrid>(lowBases[l].second, lowFluxGridName(l), path, *grid, isRatio, notRatio)});
+    DensityResponse contrast;
+    if (const auto m = grid->getMetadata<openvdb::StringMetadata>("lightgraph_contrast_response"))
+        contrast = parseResponse(m->value(), path);
+    if (!contrast.empty()) attachMeanDensity(context, *scene, *msgGrid);
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
     if (const auto r = grid->getMetadata<openvdb::DoubleMetadata>("lightgraph_kernel_radius")) msg->kernelRadius = r->value();
@@ -279,6 +290,7 @@ std::shared_ptr<const Msg> readMsg(std::shared_ptr<const Scene> scene, const std
     number("lightgraph_probe_seconds", q.seconds);
     if (const auto m = grid->getMetadata<openvdb::StringMetadata>("lightgraph_density_response"))
         q.response = parseResponse(m->value(), path);
+    q.contrast = std::move(contrast);
     return msg;
 }
 

@@ -47,7 +47,7 @@ public:
         const Shading& s = scene_.shading;
         const Rgb phi = walk_.fluence(x, bounces_, bounces_, rng, [&](const Vec3& y, float, const Vec3& arrived) {
             const float rho = s.primaryDensity(density_.sample(walk_.map().position(y)));
-            return msg_.fluence(msg_.raw(toVdb(y)), rho) * msg_.directional(toVdb(y), arrived);
+            return msg_.fluence(msg_.raw(toVdb(y)), rho, toVdb(y)) * msg_.directional(toVdb(y), arrived);
         }, &view);
         return phi * s.scatterTint * s.scatterScale;
     }

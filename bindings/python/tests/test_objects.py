@@ -261,3 +261,39 @@ def test_memory_limit_refuses_a_graph_with_the_estimate(reference_scene):
     with lg.Context(memory_limit=1000) as ctx:
         with pytest.raises(lg.InvalidArgumentError, match="(?i)memory|bytes"):
             lg.Graph(scene, iterations=50, context=ctx)
+
+
+def test_contrast_response_lowers_the_lookup_in_filaments_and_raises_it_in_gaps(context, tmp):
+    """The bake's contrast response (msg parameter probe_contrast_knots): multiple scattering is
+    smoother than the density, so against a bake without it (the same graph and probes) the
+    lookup falls where the density exceeds its mean over the MSG voxel around the point and rises
+    where it is below (measured ×0.93 / ×1.14 at contrast > 1.3 / < 0.8, ×1.007 near 1); the
+    response is kept by the cache, which recomputes the mean density from the volume."""
+    volume = lg.Volume.procedural("cloud", resolution=128, context=context)
+    light = lg.DistantLight(direction=(0.3, -1, 0.2), color=(1, 0.9, 0.8), intensity=3, context=context)
+    scene = lg.Scene(volume, [light], context=context)
+    graph = lg.Graph(scene, iterations=2, context=context)
+    fitted = lg.Msg.bake(graph, context=context)
+    plain = lg.Msg.bake(graph, context=context, probe_contrast_knots=0)
+    width = 2 * (round(fitted.voxel_size / volume.voxel_size) // 2) + 1
+    assert width >= 3, "the test needs an MSG voxel of several density voxels"
+    density = volume.to_dense().astype(np.float64)
+    mean = density
+    for axis in range(3):
+        mean = np.apply_along_axis(lambda v: np.convolve(v, np.ones(width) / width, mode="same"), axis, mean)
+    inside = np.argwhere(density > 0.05 * density.max())
+    contrast = density[tuple(inside.T)] / mean[tuple(inside.T)]
+    lo, _, to_world = volume.index_box()
+    index = inside + np.array(lo)
+    world = (np.c_[index, np.ones(len(index))] @ to_world.T)[:, :3]
+    a, b = fitted.sample(world).mean(-1), plain.sample(world).mean(-1)
+    lit = (a > 0) & (b > 0)
+    ratio, contrast = a[lit] / b[lit], contrast[lit]
+    filaments, gaps, level = contrast > 1.3, contrast < 0.8, np.abs(contrast - 1) < 0.05
+    assert filaments.sum() > 100 and gaps.sum() > 100
+    middle = ratio[level].mean()
+    assert ratio[filaments].mean() < 0.97 * middle
+    assert ratio[gaps].mean() > 1.03 * middle
+    fitted.write(tmp / "ms.vdb")
+    back = lg.Msg.read(scene, tmp / "ms.vdb", context=context)
+    np.testing.assert_array_equal(back.sample(world), fitted.sample(world))
