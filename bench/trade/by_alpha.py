@@ -23,7 +23,7 @@ BANDS = [(-1.0, 0.0), (0.0, 0.001), (0.001, 0.01), (0.01, 0.1), (0.1, 0.3), (0.3
 
 def main() -> None:
     names = sys.argv[1:] or ["cloud", "plume"]
-    cache = scenes.ROOT / "bench" / "out" / "trade" / "cache"
+    cache = scenes.CACHE
     ctx = lg.Context()
     for name in names:
         study = scenes.studies(1.5)[name]

@@ -23,7 +23,7 @@ import scenes
 
 def main() -> None:
     names = sys.argv[1:] or ["cloud", "plume"]
-    cache = scenes.ROOT / "bench" / "out" / "trade" / "cache"
+    cache = scenes.CACHE
     ctx = lg.Context()
     for name in names:
         study = scenes.studies(1.5)[name]

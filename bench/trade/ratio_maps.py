@@ -34,7 +34,7 @@ def main() -> None:
     import matplotlib.pyplot as plt
 
     names = sys.argv[1:] or ["cloud", "plume"]
-    cache = scenes.ROOT / "bench" / "out" / "trade" / "cache"
+    cache = scenes.CACHE
     ctx = lg.Context()
     fig, axes = plt.subplots(len(names), 4, figsize=(18, 4 * len(names)), squeeze=False)
     for row, name in enumerate(names):

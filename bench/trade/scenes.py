@@ -17,6 +17,8 @@ from lightgraph import mitsuba as lgmi
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(os.environ.get("LG_TEST_DATA", ROOT.parent / "shared" / "data"))
+# Where make bench-trade caches its Mitsuba references (outside git), shared by the bench scripts.
+CACHE = ROOT / "bench" / "out" / "trade" / "cache"
 
 
 @dataclass

@@ -217,7 +217,7 @@ def main() -> None:
                         help="the study's scenes, or any of bench/trade/held_out.py's (e.g. cloud_g85, an "
                              "anisotropic phase) at the same scale")
     parser.add_argument("--out", type=Path, default=scenes.ROOT / "bench" / "out" / "trade")
-    parser.add_argument("--cache", type=Path, default=scenes.ROOT / "bench" / "out" / "trade" / "cache",
+    parser.add_argument("--cache", type=Path, default=scenes.CACHE,
                         help="where the Mitsuba references are cached (shared by every --out)")
     parser.add_argument("--docs", type=Path, default=scenes.ROOT / "docs")
     parser.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE",

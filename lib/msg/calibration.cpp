@@ -657,7 +657,6 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     // each probe's lookup weighs, so the kernel sums of the lookup at the probes are retaken.
     // graphSums: Σ w × the final lookup around each probe.
     std::vector<Rgb> graphSums(n);
-    grid.meanDensity = nullptr;
     DensityResponse contrast;
     std::vector<float> contrastAt(n);
     if (settings.contrastKnots >= 2) {
@@ -687,7 +686,7 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             gatherSums(context, lattice, probes.positions, [&](size_t q) { return graph[q]; },
                        [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
         } else {
-            grid.meanDensity = nullptr;
+            grid.meanDensity = nullptr;  // none fitted (off, or the probes saw one contrast)
             for (size_t p = 0; p < n; ++p) graphSums[p] = sums.graph(p, response);
         }
     }
