@@ -87,6 +87,7 @@ add_library(lightgraph_objects OBJECT
   lib/msg/bake.cpp
   lib/msg/calibration.cpp
   lib/msg/msg_io.cpp
+  lib/msg/openness.cpp
   lib/render/integrator.cpp
   lib/render/settings.cpp
   lib/render/tile.cpp

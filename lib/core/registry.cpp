@@ -194,6 +194,13 @@ std::vector<ParamSpec> buildRegistry() {
                  "mean across the MSG voxel (log contrast, from the 2% to the 98% quantile at the probes), "
                  "so that multiple scattering does not follow the density into filaments and gaps finer "
                  "than the grid; 0 fits none."),
+        intParam("msg", "probe_openness_knots", 8, 0, 64,
+                 "Knots of the grid's openness response the probes fit: a factor of each MSG voxel's mean "
+                 "transmittance to outside over 26 directions (log, from the 2% to the 98% quantile at "
+                 "the probes), baked into the voxels, so that multiple scattering falls towards the "
+                 "medium's open faces and rises in its closed depths at scales the correction's kernel "
+                 "cannot follow; 0 fits none. Isotropic phases only (under an anisotropic one it is not "
+                 "fitted: docs/multiple-scattering.md)."),
         floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
         stringParam("msg", "phase_similarity", "off",

@@ -16,6 +16,7 @@
 #include "core/rng.h"
 #include "msg/kernel_lattice.h"
 #include "msg/msg_grid.h"
+#include "msg/openness.h"
 #include "scene/medium_walk.h"
 #include "volume/active_region.h"
 #include "volume/march.h"
@@ -38,6 +39,7 @@ CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool e
     s.visibleWeighting = weighting == "visible";
     s.densityKnots = int(p.getInt("probe_density_knots"));
     s.contrastKnots = int(p.getInt("probe_contrast_knots"));
+    s.opennessKnots = int(p.getInt("probe_openness_knots"));
     s.cutoff = float(p.getFloat("cutoff"));
     s.seed = uint32_t(p.getInt("seed"));
     return s;
@@ -215,15 +217,80 @@ private:
 
 // Knots of a density response as hat functions: probe p's lookup is base[p] x (the factors of
 // knots k[p] and k[p] + 1, weighted 1 - t[p] and t[p]). With no response, one knot of factor 1.
+// Or, for a response baked into the grid's voxels (interpolated), any weights over the knots
+// summing to 1 per probe: dense[p × count + k].
 struct KnotWeights {
     size_t count = 1;
     std::vector<size_t> k;
     std::vector<float> t;
+    std::vector<float> dense;
 
     KnotWeights(const DensityResponse& r, const std::vector<float>& rho)
         : count(r.empty() ? 1 : r.factor.size()), k(rho.size(), 0), t(rho.size(), 0.0f) {
         if (!r.empty())
             for (size_t p = 0; p < rho.size(); ++p) r.locate(rho[p], k[p], t[p]);
+    }
+
+    // The weights of a (non-empty) response r of a feature held at the MSG's voxels, as the
+    // trilinear lookup at each probe reads it when the voxels are multiplied by r: each corner's
+    // hats, weighted by the corner's share of the lookup (trilinear weight x the voxel's luminance).
+    // feature(ijk) is the feature at voxel ijk; a probe whose corners are all 0 reads it trilinear.
+    template <typename Feature>
+    static KnotWeights interpolated(const DensityResponse& r, const std::vector<Vec3>& positions, const MsgGrid& grid,
+                                    Feature&& feature) {
+        KnotWeights w(r, {});
+        w.dense.assign(positions.size() * w.count, 0.0f);
+        const auto accessor = grid.grid->getConstAccessor();
+        const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
+        for (size_t p = 0; p < positions.size(); ++p) {
+            const Vec3 u = positions[p] * inverseVoxel;
+            const openvdb::Coord base = openvdb::Coord::floor(toVdb(u));
+            const double f[3] = {u.x - base.x(), u.y - base.y(), u.z - base.z()};
+            float* out = &w.dense[p * w.count];
+            double total = 0, interpolated = 0;
+            for (int c = 0; c < 8; ++c) {
+                const openvdb::Coord ijk = base.offsetBy(c & 1, (c >> 1) & 1, c >> 2);
+                const double trilinear = (c & 1 ? f[0] : 1 - f[0]) * (c & 2 ? f[1] : 1 - f[1]) * (c & 4 ? f[2] : 1 - f[2]);
+                const openvdb::Vec3s m = accessor.getValue(ijk);
+                const double share = trilinear * double(Rgb(m.x(), m.y(), m.z()).luminance());
+                const float value = feature(ijk);
+                interpolated += trilinear * value;
+                if (!(share > 0)) continue;
+                size_t k;
+                float t;
+                r.locate(value, k, t);
+                out[k] += float(share * (1 - t));
+                out[k + 1] += float(share * t);
+                total += share;
+            }
+            if (total > 0) {
+                for (size_t k = 0; k < w.count; ++k) out[k] = float(out[k] / total);
+            } else {
+                size_t k;
+                float t;
+                r.locate(float(interpolated), k, t);
+                out[k] = 1 - t, out[k + 1] = t;
+            }
+        }
+        return w;
+    }
+
+    // f(knot, weight) for the knots of probe p's factor.
+    template <typename F>
+    void each(size_t p, F&& f) const {
+        if (!dense.empty()) {
+            for (size_t j = 0; j < count; ++j)
+                if (dense[p * count + j] != 0) f(j, dense[p * count + j]);
+            return;
+        }
+        f(k[p], 1 - t[p]);
+        f(k[p] + 1, t[p]);
+    }
+    // Probe p's factor under response r (non-empty).
+    float factor(const DensityResponse& r, size_t p) const {
+        float sum = 0;
+        each(p, [&](size_t j, float weight) { sum += weight * r.factor[j]; });
+        return sum;
     }
 };
 
@@ -266,30 +333,28 @@ DensityResponse initialResponse(const std::vector<float>& rho, int knots) {
 // One multiplicative update of the response's factors: at each knot, the probes' fluence over
 // what the current fit predicts, both under the knot's hat function, shrunk towards no change by
 // `prior` probes' worth; then rescaled so that the lookup keeps its mean over the probes.
-void refitResponse(DensityResponse& r, const KnotWeights& hats, const std::vector<float>& rho,
-                   const std::vector<Rgb>& fluence, const std::vector<float>& predicted, const std::vector<Rgb>& base,
-                   double prior) {
+void refitResponse(DensityResponse& r, const KnotWeights& hats, const std::vector<Rgb>& fluence,
+                   const std::vector<float>& predicted, const std::vector<Rgb>& base, double prior) {
     const size_t knots = r.factor.size();
     std::vector<double> measured(knots, 0.0), fitted(knots, 0.0);
     double meanPredicted = 0;
-    for (size_t p = 0; p < rho.size(); ++p) {
+    for (size_t p = 0; p < base.size(); ++p) {
         meanPredicted += predicted[p];
-        const size_t k = hats.k[p];
-        const double t = hats.t[p];
-        measured[k] += (1 - t) * fluence[p].luminance();
-        measured[k + 1] += t * fluence[p].luminance();
-        fitted[k] += (1 - t) * predicted[p];
-        fitted[k + 1] += t * predicted[p];
+        const double phi = fluence[p].luminance();
+        hats.each(p, [&](size_t k, float w) {
+            measured[k] += w * phi;
+            fitted[k] += w * predicted[p];
+        });
     }
-    meanPredicted /= double(rho.size());
+    meanPredicted /= double(base.size());
     for (size_t k = 0; k < knots; ++k) {
         const double lookup = fitted[k] + prior * meanPredicted;  // 0 where the lookup is 0: nothing to scale
         if (lookup > 0) r.factor[k] *= float((measured[k] + prior * meanPredicted) / lookup);
     }
     double before = 0, after = 0;
-    for (size_t p = 0; p < rho.size(); ++p) {
+    for (size_t p = 0; p < base.size(); ++p) {
         before += base[p].luminance();
-        after += base[p].luminance() * r(rho[p]);
+        after += base[p].luminance() * hats.factor(r, p);
     }
     if (after > 0)
         for (float& f : r.factor) f *= float(before / after);
@@ -337,6 +402,30 @@ void gatherSums(const Context& context, KernelLattice& lattice, const std::vecto
         store(i, Rgb(f[0], f[1], f[2]));
     });
 }
+
+// gatherSums of one value per probe, on a lattice of one channel.
+template <typename Value, typename Store>
+void gatherScalarSums(const Context& context, KernelLattice& lattice, const std::vector<Vec3>& at, Value&& value,
+                      Store&& store) {
+    lattice.clear();
+    for (size_t q = 0; q < at.size(); ++q) {
+        const float v = value(q);
+        if (v != 0) lattice.splat(at[q], &v);
+    }
+    lattice.blur(context);
+    forEachProbe(context, at.size(), [&](size_t i) {
+        float f;
+        lattice.gather(at[i], &f);
+        store(i, f);
+    });
+}
+
+// Rounds of the contrast and openness responses' fit. Each factor's update is partly taken back
+// by the correction in space refitted around it, so the fit converges slowly: on the plume and
+// the fire, the median of our MS over the reference's at alpha 0.01-0.1 went 1.17 / 1.23 (3
+// rounds, one factor at a time) -> 1.10 / 1.13 (10) -> 1.08 / 1.09 (20) -> 1.07 / 1.08 (40);
+// a round costs about 8 ms on the plume's 32768 probes (docs/trade.md).
+constexpr int kFactorRounds = 20;
 
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
@@ -542,6 +631,41 @@ void attachMeanDensity(const Context& context, const Scene& scene, MsgGrid& grid
     grid.meanDensity = out;
 }
 
+// The nodes the openness of an MSG is computed on at most: beyond, every stride-th voxel.
+constexpr double kMaxOpennessNodes = 1 << 20;
+
+// opennessToOutside of grid.meanDensity (attachMeanDensity) on the MSG's index lattice, over its
+// active box and a node of empty medium around it, every voxel unless that holds over
+// kMaxOpennessNodes (then every stride-th, the mean density trilinear between voxels).
+Lattice<float> opennessOfGrid(const Context& context, const Scene& scene, const MsgGrid& grid) {
+    const openvdb::CoordBBox box = grid.grid->evalActiveVoxelBoundingBox();
+    const openvdb::Coord extent = box.dim();
+    const double voxels = double(extent.x() + 2) * double(extent.y() + 2) * double(extent.z() + 2);
+    const int stride = std::max(1, int(std::ceil(std::cbrt(voxels / kMaxOpennessNodes))));
+    double origin[3];
+    int dims[3];
+    for (int a = 0; a < 3; ++a) {
+        origin[a] = double(box.min()[a] - stride);
+        dims[a] = (extent[a] + stride - 1) / stride + 3;
+    }
+    Lattice<float> mean(origin, double(stride), dims);
+    context.run([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& range) {
+            GridSampler sampler(*grid.meanDensity);
+            double x[3];
+            for (int k = range.begin(); k != range.end(); ++k)
+                for (int j = 0; j < dims[1]; ++j)
+                    for (int i = 0; i < dims[0]; ++i) {
+                        mean.node(i, j, k, x);
+                        mean.at(i, j, k) = sampler.sample(openvdb::Vec3d(x[0], x[1], x[2]));
+                    }
+        });
+    });
+    const Rgb& sigma = scene.shading.extinction;
+    const double extinction = double(sigma.r + sigma.g + sigma.b) / 3 * stride * grid.grid->voxelSize().x();
+    return opennessToOutside(context, mean, extinction);
+}
+
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& raw, MsgGrid& grid,
                                const CalibrationSettings& settings) {
     const auto start = std::chrono::steady_clock::now();
@@ -647,20 +771,23 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         const Shrinkage shrink(fluence, graph, settings.priorProbes);
         for (size_t p = 0; p < n; ++p)
             predicted[p] = (shrink(sums.fluence[p], sums.graph(p, response)) * graph[p]).luminance();
-        refitResponse(response, hats, rho, fluence, predicted, base, settings.priorProbes);
+        refitResponse(response, hats, fluence, predicted, base, settings.priorProbes);
     }
     for (size_t p = 0; p < n; ++p) graph[p] = base[p] * response(rho[p]);
     report.response = response;
 
-    // The contrast response (CalibrationReport::contrast), fitted after the density response
-    // against the correction in space refitted around it in each round: the factor changes what
-    // each probe's lookup weighs, so the kernel sums of the lookup at the probes are retaken.
+    // The contrast response (CalibrationReport::contrast) and the openness response (baked into
+    // the voxels below), fitted after the density response, together, against the correction in
+    // space refitted around the lookup of each round: a factor changes what each probe's lookup
+    // weighs, so the kernel sums of the lookup at the probes are retaken every round.
     // graphSums: Σ w × the final lookup around each probe.
     std::vector<Rgb> graphSums(n);
-    DensityResponse contrast;
-    std::vector<float> contrastAt(n);
+    DensityResponse contrast, openness;
+    std::vector<float> contrastAt(n), opennessAt(n);
+    Lattice<float> openField;  // opennessOfGrid, where the openness response is fitted
+    const int opennessKnots = settings.opennessKnotsFor(shading.phase);
+    if (settings.contrastKnots >= 2 || opennessKnots >= 2) attachMeanDensity(context, lights, grid);
     if (settings.contrastKnots >= 2) {
-        attachMeanDensity(context, lights, grid);
         GridSampler mean(*grid.meanDensity);
         for (size_t p = 0; p < n; ++p) {
             const Vec3& x = probes.positions[p];
@@ -668,26 +795,63 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         }
         contrast = initialResponse(contrastAt, settings.contrastKnots);
     }
+    if (opennessKnots >= 2) {
+        openField = opennessOfGrid(context, lights, grid);
+        for (size_t p = 0; p < n; ++p) {
+            const Vec3 x = probes.positions[p] / h;
+            opennessAt[p] = openField.sample(x.x, x.y, x.z);
+        }
+        openness = initialResponse(opennessAt, opennessKnots);
+    }
+    if (contrast.empty()) grid.meanDensity = nullptr;  // none fitted (off, or the probes saw one contrast)
     {
         KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
-        if (!contrast.empty()) {
-            const KnotWeights hats(contrast, contrastAt);
-            std::vector<Rgb> lookup(n);
-            for (int round = 0; round < 3; ++round) {
-                for (size_t p = 0; p < n; ++p) lookup[p] = graph[p] * contrast(contrastAt[p]);
-                const Shrinkage local(fluence, lookup, settings.priorProbes);
-                gatherSums(context, lattice, probes.positions, [&](size_t q) { return lookup[q]; },
-                           [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
-                for (size_t p = 0; p < n; ++p)
-                    predicted[p] = (local(sums.fluence[p], graphSums[p]) * lookup[p]).luminance();
-                refitResponse(contrast, hats, contrastAt, fluence, predicted, graph, settings.priorProbes);
+        struct Factor {
+            DensityResponse& response;
+            KnotWeights hats;
+        };
+        std::vector<Factor> factors;
+        if (!contrast.empty()) factors.push_back({contrast, KnotWeights(contrast, contrastAt)});
+        if (!openness.empty())
+            factors.push_back({openness, KnotWeights::interpolated(openness, probes.positions, grid, [&](const openvdb::Coord& c) {
+                                   return openField.sample(c.x(), c.y(), c.z());
+                               })});
+        // Probe p's product of the factors but factor `skip` (none: factors.size()).
+        const auto factorsBut = [&](size_t skip, size_t p) {
+            float f = 1;
+            for (size_t i = 0; i < factors.size(); ++i)
+                if (i != skip) f *= factors[i].hats.factor(factors[i].response, p);
+            return f;
+        };
+        // Each round: the kernel sums of the lookup (luminance) under the factors of the round
+        // before, then every factor refitted against that one prediction.
+        KernelLattice scalar(lo, hi, radius, twoSigma2, 1, kMaxLatticeNodes);
+        std::vector<float> fluenceSum(n), lookup(n), lookupSum(n);
+        double sumPhi = 0;
+        for (size_t p = 0; p < n; ++p) {
+            fluenceSum[p] = sums.fluence[p].luminance();
+            sumPhi += fluence[p].luminance();
+        }
+        std::vector<Rgb> rest(n);
+        for (int round = 0; round < (factors.empty() ? 0 : kFactorRounds); ++round) {
+            double sumLookup = 0;
+            for (size_t p = 0; p < n; ++p) sumLookup += lookup[p] = graph[p].luminance() * factorsBut(factors.size(), p);
+            const double global = sumLookup > 0 ? sumPhi / sumLookup : 1, prior = settings.priorProbes * sumLookup / double(n);
+            gatherScalarSums(context, scalar, probes.positions, [&](size_t q) { return lookup[q]; },
+                             [&](size_t p, float sum) { lookupSum[p] = sum; });
+            for (size_t p = 0; p < n; ++p)
+                predicted[p] = float((fluenceSum[p] + global * prior) / (lookupSum[p] + prior) * lookup[p]);
+            for (size_t i = 0; i < factors.size(); ++i) {
+                for (size_t p = 0; p < n; ++p) rest[p] = graph[p] * factorsBut(i, p);
+                refitResponse(factors[i].response, factors[i].hats, fluence, predicted, rest, settings.priorProbes);
             }
-            for (size_t p = 0; p < n; ++p) graph[p] = graph[p] * contrast(contrastAt[p]);
+        }
+        if (factors.empty()) {
+            for (size_t p = 0; p < n; ++p) graphSums[p] = sums.graph(p, response);
+        } else {
+            for (size_t p = 0; p < n; ++p) graph[p] = graph[p] * factorsBut(factors.size(), p);
             gatherSums(context, lattice, probes.positions, [&](size_t q) { return graph[q]; },
                        [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
-        } else {
-            grid.meanDensity = nullptr;  // none fitted (off, or the probes saw one contrast)
-            for (size_t p = 0; p < n; ++p) graphSums[p] = sums.graph(p, response);
         }
     }
     report.contrast = contrast;
@@ -825,7 +989,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         for (auto v = grid.grid->beginValueOn(); v; ++v) {
             if (!v.isVoxelValue()) continue;
             const size_t i = index++;
-            const Rgb k = shrink(underFluence[i], underGraph[i]);
+            const openvdb::Coord c = v.getCoord();
+            const Rgb k = shrink(underFluence[i], underGraph[i]) *
+                          (openness.empty() ? 1.0f : openness(openField.sample(c.x(), c.y(), c.z())));
             const openvdb::Vec3s m = *v;
             v.setValue(openvdb::Vec3s(m.x() * k.r, m.y() * k.g, m.z() * k.b));
             if (!directional) continue;

@@ -81,6 +81,7 @@ struct CalibrationSettings {
     double step = 2;           // free-flight and shadow-ray step, in density voxels
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
     int contrastKnots = 8;     // knots of the fitted contrast response (CalibrationReport::contrast; 0: none)
+    int opennessKnots = 8;     // knots of the openness response baked into the grid (calibrateMsg; 0: none), isotropic phases only
     bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
     float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
@@ -91,6 +92,12 @@ struct CalibrationSettings {
     int kernelProbesFor(const Phase& phase) const {
         return phase.isotropic() ? kernelProbes : kernelProbes * directionalProbes;
     }
+    // The openness response's knots through `phase`: none under an anisotropic phase, where over
+    // four seeds of the thirteen anisotropic scenes of bench/trade/held_out.py it raised the
+    // in-volume MS error of five (cloud_g85 0.172 -> 0.188, thick_g8 0.197 -> 0.210) and lowered
+    // three (fire_sun_g8 0.223 -> 0.209): the image there also carries the directional term, fitted
+    // over twice the correction's kernel, which the fluence's finer openness does not match.
+    int opennessKnotsFor(const Phase& phase) const { return phase.isotropic() ? opennessKnots : 0; }
 
     // "auto" decides by the energy model: probes for escape, none for conserve (the original's).
     static CalibrationSettings fromParams(const ParamReader& params, bool escapeEnergy);
@@ -161,8 +168,10 @@ ProbeSet traceProbes(const Context& context, const Scene& lights, const Calibrat
 // the sum over the probes. `lo`, `hi`: a box holding them. Throws InvalidArgument (memory limit).
 ProbeSet smoothHeavyTails(const Context& context, const ProbeSet& probes, double radius, const Vec3& lo, const Vec3& hi);
 
-// Fits the correction of `grid` (the scene's raw MSG) to the probes — a smooth field in space,
-// which multiplies every voxel of `grid`, and a density response for the lookup (in the report).
+// Fits the correction of `grid` (the scene's raw MSG) to the probes — a smooth field in space and
+// a response in each voxel's openness to the outside (opennessToOutside of the mean density),
+// which multiply every voxel of `grid`, and the density and contrast responses of the lookup (in
+// the report).
 CalibrationReport calibrateMsg(const Context& context, const Scene& lights, const ProbeSet& probes, MsgGrid& grid,
                                const CalibrationSettings& settings);
 

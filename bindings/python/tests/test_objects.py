@@ -297,3 +297,38 @@ def test_contrast_response_lowers_the_lookup_in_filaments_and_raises_it_in_gaps(
     fitted.write(tmp / "ms.vdb")
     back = lg.Msg.read(scene, tmp / "ms.vdb", context=context)
     np.testing.assert_array_equal(back.sample(world), fitted.sample(world))
+
+
+def test_openness_response_darkens_the_open_faces_and_brightens_the_closed_depths(context):
+    """The bake's openness response (msg parameter probe_openness_knots), baked into the voxels:
+    the probes find multiple scattering lower than the corrected grid where the medium is open to
+    the outside and higher deep inside, at scales finer than the correction's kernel (on the
+    study's scenes ×0.91–0.96 at mean transmittance to outside ≥ 0.4, ×1.06–1.25 below 0.02).
+    Against a bake without it over the same graph, the lookup falls at the most open tenth of the
+    medium and rises at the most closed, openness here measured independently of the bake: by
+    the transmittance to the volume's edge along the six axes at the density's resolution."""
+    volume = lg.Volume.procedural("cloud", resolution=128, context=context)
+    light = lg.DistantLight(direction=(0.3, -1, 0.2), color=(1, 0.9, 0.8), intensity=3, context=context)
+    scene = lg.Scene(volume, [light], context=context)
+    graph = lg.Graph(scene, iterations=2, context=context)
+    fitted = lg.Msg.bake(graph, context=context)
+    plain = lg.Msg.bake(graph, context=context, probe_openness_knots=0)
+    density = volume.to_dense().astype(np.float64)
+    step = 1.6 * volume.voxel_size  # the default extinction (scattering 1.5 + absorption 0.1) per voxel
+    openness = np.zeros_like(density)
+    for axis in range(3):
+        forward = np.cumsum(density, axis=axis) - density / 2
+        backward = np.flip(np.cumsum(np.flip(density, axis), axis=axis), axis) - density / 2
+        openness += np.exp(-step * forward) + np.exp(-step * backward)
+    openness /= 6
+    inside = np.argwhere(density > 0.05 * density.max())
+    open_ = openness[tuple(inside.T)]
+    lo, _, to_world = volume.index_box()
+    world = (np.c_[inside + np.array(lo), np.ones(len(inside))] @ to_world.T)[:, :3]
+    a, b = fitted.sample(world).mean(-1), plain.sample(world).mean(-1)
+    lit = (a > 0) & (b > 0)
+    ratio, open_ = a[lit] / b[lit], open_[lit]
+    most_open, most_closed = open_ >= np.quantile(open_, 0.9), open_ <= np.quantile(open_, 0.1)
+    assert most_open.sum() > 100 and most_closed.sum() > 100
+    assert ratio[most_closed].mean() > 1.03 * ratio[most_open].mean()  # measured ×1.053 (0.956, 1.007)
+    assert ratio[most_open].mean() < 1.0 < ratio[most_closed].mean()
