@@ -332,9 +332,11 @@ DensityResponse initialResponse(const std::vector<float>& rho, int knots) {
 
 // One multiplicative update of the response's factors: at each knot, the probes' fluence over
 // what the current fit predicts, both under the knot's hat function, shrunk towards no change by
-// `prior` probes' worth; then rescaled so that the lookup keeps its mean over the probes.
+// `prior` probes' worth, to the power `relaxation`; then rescaled so that the lookup keeps its
+// mean over the probes.
 void refitResponse(DensityResponse& r, const KnotWeights& hats, const std::vector<Rgb>& fluence,
-                   const std::vector<float>& predicted, const std::vector<Rgb>& base, double prior) {
+                   const std::vector<float>& predicted, const std::vector<Rgb>& base, double prior,
+                   double relaxation = 1) {
     const size_t knots = r.factor.size();
     std::vector<double> measured(knots, 0.0), fitted(knots, 0.0);
     double meanPredicted = 0;
@@ -349,7 +351,10 @@ void refitResponse(DensityResponse& r, const KnotWeights& hats, const std::vecto
     meanPredicted /= double(base.size());
     for (size_t k = 0; k < knots; ++k) {
         const double lookup = fitted[k] + prior * meanPredicted;  // 0 where the lookup is 0: nothing to scale
-        if (lookup > 0) r.factor[k] *= float((measured[k] + prior * meanPredicted) / lookup);
+        if (lookup > 0) {
+            const double ratio = (measured[k] + prior * meanPredicted) / lookup;
+            r.factor[k] *= float(relaxation == 1 ? ratio : std::pow(ratio, relaxation));
+        }
     }
     double before = 0, after = 0;
     for (size_t p = 0; p < base.size(); ++p) {
@@ -420,12 +425,15 @@ void gatherScalarSums(const Context& context, KernelLattice& lattice, const std:
     });
 }
 
-// Rounds of the contrast and openness responses' fit. Each factor's update is partly taken back
-// by the correction in space refitted around it, so the fit converges slowly: on the plume and
-// the fire, the median of our MS over the reference's at alpha 0.01-0.1 went 1.17 / 1.23 (3
-// rounds, one factor at a time) -> 1.10 / 1.13 (10) -> 1.08 / 1.09 (20) -> 1.07 / 1.08 (40);
-// a round costs about 8 ms on the plume's 32768 probes (docs/trade.md).
-constexpr int kFactorRounds = 20;
+// Rounds of the contrast and openness responses' fit, and the over-relaxation of each round's
+// update. About half of a factor's update is taken back by the correction in space refitted
+// around it, so the plain fit converges slowly: on the plume and the fire, the median of our MS
+// over the reference's at alpha 0.01-0.1 went 1.17 / 1.23 (3 rounds, one factor at a time) ->
+// 1.10 / 1.13 (10) -> 1.08 / 1.09 (20) -> 1.07 / 1.08 (40). Relaxed by 1.5, 12 rounds give what
+// 20 did (2 for 10 rounds as well; 3 diverged); a round costs 8-14 ms on the plume's 32768
+// probes (docs/trade.md).
+constexpr int kFactorRounds = 12;
+constexpr double kFactorRelaxation = 1.5;
 
 // Relative RMS of `residual` over the probes net of their noise variance, against mean `reference`.
 double netRelativeRms(double sumSquares, double sumNoise, double sumReference, size_t n) {
@@ -833,17 +841,27 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             sumPhi += fluence[p].luminance();
         }
         std::vector<Rgb> rest(n);
+        std::vector<std::vector<float>> value(factors.size(), std::vector<float>(n));  // each factor at each probe
+        const auto valuesBut = [&](size_t skip, size_t p) {  // the product of all but factor `skip`
+            float f = 1;
+            for (size_t i = 0; i < factors.size(); ++i)
+                if (i != skip) f *= value[i][p];
+            return f;
+        };
         for (int round = 0; round < (factors.empty() ? 0 : kFactorRounds); ++round) {
+            for (size_t i = 0; i < factors.size(); ++i)
+                for (size_t p = 0; p < n; ++p) value[i][p] = factors[i].hats.factor(factors[i].response, p);
             double sumLookup = 0;
-            for (size_t p = 0; p < n; ++p) sumLookup += lookup[p] = graph[p].luminance() * factorsBut(factors.size(), p);
+            for (size_t p = 0; p < n; ++p) sumLookup += lookup[p] = graph[p].luminance() * valuesBut(factors.size(), p);
             const double global = sumLookup > 0 ? sumPhi / sumLookup : 1, prior = settings.priorProbes * sumLookup / double(n);
             gatherScalarSums(context, scalar, probes.positions, [&](size_t q) { return lookup[q]; },
                              [&](size_t p, float sum) { lookupSum[p] = sum; });
             for (size_t p = 0; p < n; ++p)
                 predicted[p] = float((fluenceSum[p] + global * prior) / (lookupSum[p] + prior) * lookup[p]);
             for (size_t i = 0; i < factors.size(); ++i) {
-                for (size_t p = 0; p < n; ++p) rest[p] = graph[p] * factorsBut(i, p);
-                refitResponse(factors[i].response, factors[i].hats, fluence, predicted, rest, settings.priorProbes);
+                for (size_t p = 0; p < n; ++p) rest[p] = graph[p] * valuesBut(i, p);
+                refitResponse(factors[i].response, factors[i].hats, fluence, predicted, rest, settings.priorProbes,
+                              kFactorRelaxation);
             }
         }
         if (factors.empty()) {

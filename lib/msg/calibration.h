@@ -93,10 +93,10 @@ struct CalibrationSettings {
         return phase.isotropic() ? kernelProbes : kernelProbes * directionalProbes;
     }
     // The openness response's knots through `phase`: none under an anisotropic phase, where over
-    // four seeds of the thirteen anisotropic scenes of bench/trade/held_out.py it raised the
-    // in-volume MS error of five (cloud_g85 0.172 -> 0.188, thick_g8 0.197 -> 0.210) and lowered
-    // three (fire_sun_g8 0.223 -> 0.209): the image there also carries the directional term, fitted
-    // over twice the correction's kernel, which the fluence's finer openness does not match.
+    // four seeds of the twelve anisotropic scenes of bench/trade/held_out.py it raised the
+    // in-volume MS error of six (by 0.006-0.016: cloud_g85 0.172 -> 0.188, thick_g8 0.197 ->
+    // 0.210) and lowered two (fire_sun_g8 0.223 -> 0.209, plume_sun_2lobe 0.187 -> 0.179): the
+    // image there also carries the directional term, fitted over twice the correction's kernel.
     int opennessKnotsFor(const Phase& phase) const { return phase.isotropic() ? opennessKnots : 0; }
 
     // "auto" decides by the energy model: probes for escape, none for conserve (the original's).

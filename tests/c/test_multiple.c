@@ -162,7 +162,7 @@ static void grid_is_linear_in_light_intensity(void** state) {
             continue;
         }
         ++nonzero;
-        /* linear up to rounding: the fit of the bake's responses runs twenty rounds of single-precision
+        /* linear up to rounding: the fit of the bake's responses runs twelve rounds of single-precision
          * kernel sums (measured within 2e-5) */
         assert_true(fabs(b[i] / a[i] - 3.0) < 1e-4);
     }
