@@ -57,6 +57,24 @@ def equal_error_time(mitsuba_runs, target_error, measure=lambda r: r["full"]["er
     return points[0][0]  # our error is above Mitsuba's cheapest run
 
 
+# Frames shorter than this are timed `--repeat` times and the median run kept: a hiccup of the
+# shared machine of ~0.4 s is a quarter of one of our b = 0 frames and nothing to a 256-spp
+# path-traced one (on 2026-12-24 the plume's λ = 25, k = 2, b = 0 frame took 1.98 s in one run,
+# the same graph and bake with a costlier b = 1 render 1.50 s). Both renderers alike; the
+# outputs are deterministic, so only the time differs between the repetitions.
+REPEAT_BELOW_SECONDS = 5.0
+
+
+def timed(frame, repeat):
+    """frame() -> (output, seconds), run once, and `repeat` times in all when it took under
+    REPEAT_BELOW_SECONDS: the output and seconds of the median run."""
+    runs = [frame()]
+    if runs[0][1] < REPEAT_BELOW_SECONDS:
+        runs += [frame() for _ in range(repeat - 1)]
+    runs.sort(key=lambda run: run[1])
+    return runs[len(runs) // 2]
+
+
 def run_scene(ctx, study, args, cache):
     scene, camera = study.build(ctx)
     w, h = study.size
@@ -81,9 +99,11 @@ def run_scene(ctx, study, args, cache):
               "flip_exposures": exposures, "flip_automatic_stop": automatic["stopExposure"], "mitsuba": [], "ours": []}
 
     for spp in args.spp:
-        start = time.perf_counter()
-        image = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7)
-        seconds = time.perf_counter() - start
+        def mitsuba_frame():
+            start = time.perf_counter()
+            image = lgmi.render(scene, camera, w, h, spp=spp, max_depth=-1, seed=7)
+            return image, time.perf_counter() - start
+        image, seconds = timed(mitsuba_frame, args.repeat)
         run = {"spp": spp, "seconds": seconds, "full": metrics(image, full, mask),
                "multiple": metrics(image - single["mean"], ms_ref, mask), **flips(image)}
         result["mitsuba"].append(run)
@@ -94,19 +114,22 @@ def run_scene(ctx, study, args, cache):
     def ours(iterations, k, bounces, samples):
         # Every run is a whole frame from a new scene: its light caches (built by the first call
         # that needs them) are counted, as in a render of one frame, not reused from an earlier run.
-        start = time.perf_counter()
-        frame = lg.Scene(scene.volume, scene.lights, context=ctx, **scene.shading)
-        graph = lg.Graph(frame, iterations=iterations, context=ctx, **args.graph_settings)
-        graph_seconds = time.perf_counter() - start
-        start = time.perf_counter()
-        msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx, **args.msg_settings)
-        bake_seconds = time.perf_counter() - start
-        start = time.perf_counter()
-        images = lg.render(frame, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
-                           samples=samples, ms_bounces=bounces, context=ctx)
-        render_seconds = time.perf_counter() - start
+        def frame_stages():
+            start = time.perf_counter()
+            frame = lg.Scene(scene.volume, scene.lights, context=ctx, **scene.shading)
+            graph = lg.Graph(frame, iterations=iterations, context=ctx, **args.graph_settings)
+            graph_seconds = time.perf_counter() - start
+            start = time.perf_counter()
+            msg = lg.Msg.bake(graph, points_per_kernel=k, context=ctx, **args.msg_settings)
+            bake_seconds = time.perf_counter() - start
+            start = time.perf_counter()
+            images = lg.render(frame, camera, w, h, aovs=("beauty", "single", "multiple"), msg=msg,
+                               samples=samples, ms_bounces=bounces, context=ctx)
+            stages = (graph_seconds, bake_seconds, time.perf_counter() - start)
+            return (msg, images, stages), sum(stages)
+        (msg, images, stages), seconds = timed(frame_stages, args.repeat)
+        graph_seconds, bake_seconds, render_seconds = stages
         beauty = images["beauty"][..., :3]
-        seconds = graph_seconds + bake_seconds + render_seconds
         run = {"iterations": iterations, "points_per_kernel": k, "ms_bounces": bounces, "samples": samples,
                "seconds": seconds, "graph_seconds": graph_seconds, "bake_seconds": bake_seconds,
                "render_seconds": render_seconds, "full": metrics(beauty, full, mask),
@@ -213,6 +236,8 @@ def table(results, args):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="small images and few settings (a smoke test)")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help=f"time frames under {REPEAT_BELOW_SECONDS:g} s this many times, keep the median")
     parser.add_argument("--scenes", nargs="+", default=["cloud", "plume", "fire", "thick"],
                         help="the study's scenes, or any of bench/trade/held_out.py's (e.g. cloud_g85, an "
                              "anisotropic phase) at the same scale")

@@ -263,18 +263,23 @@ def test_memory_limit_refuses_a_graph_with_the_estimate(reference_scene):
             lg.Graph(scene, iterations=50, context=ctx)
 
 
+def sunlit_cloud_bakes(context, **without):
+    """The procedural cloud under a sun, one graph baked twice: with the defaults, and with the
+    msg parameters `without` (a response turned off). Returns (volume, scene, default, other)."""
+    volume = lg.Volume.procedural("cloud", resolution=128, context=context)
+    light = lg.DistantLight(direction=(0.3, -1, 0.2), color=(1, 0.9, 0.8), intensity=3, context=context)
+    scene = lg.Scene(volume, [light], context=context)
+    graph = lg.Graph(scene, iterations=2, context=context)
+    return volume, scene, lg.Msg.bake(graph, context=context), lg.Msg.bake(graph, context=context, **without)
+
+
 def test_contrast_response_lowers_the_lookup_in_filaments_and_raises_it_in_gaps(context, tmp):
     """The bake's contrast response (msg parameter probe_contrast_knots): multiple scattering is
     smoother than the density, so against a bake without it (the same graph and probes) the
     lookup falls where the density exceeds its mean over the MSG voxel around the point and rises
     where it is below (measured ×0.93 / ×1.14 at contrast > 1.3 / < 0.8, ×1.007 near 1); the
     response is kept by the cache, which recomputes the mean density from the volume."""
-    volume = lg.Volume.procedural("cloud", resolution=128, context=context)
-    light = lg.DistantLight(direction=(0.3, -1, 0.2), color=(1, 0.9, 0.8), intensity=3, context=context)
-    scene = lg.Scene(volume, [light], context=context)
-    graph = lg.Graph(scene, iterations=2, context=context)
-    fitted = lg.Msg.bake(graph, context=context)
-    plain = lg.Msg.bake(graph, context=context, probe_contrast_knots=0)
+    volume, scene, fitted, plain = sunlit_cloud_bakes(context, probe_contrast_knots=0)
     width = 2 * (round(fitted.voxel_size / volume.voxel_size) // 2) + 1
     assert width >= 3, "the test needs an MSG voxel of several density voxels"
     density = volume.to_dense().astype(np.float64)
@@ -307,12 +312,7 @@ def test_openness_response_darkens_the_open_faces_and_brightens_the_closed_depth
     Against a bake without it over the same graph, the lookup falls at the most open tenth of the
     medium and rises at the most closed, openness here measured independently of the bake: by
     the transmittance to the volume's edge along the six axes at the density's resolution."""
-    volume = lg.Volume.procedural("cloud", resolution=128, context=context)
-    light = lg.DistantLight(direction=(0.3, -1, 0.2), color=(1, 0.9, 0.8), intensity=3, context=context)
-    scene = lg.Scene(volume, [light], context=context)
-    graph = lg.Graph(scene, iterations=2, context=context)
-    fitted = lg.Msg.bake(graph, context=context)
-    plain = lg.Msg.bake(graph, context=context, probe_openness_knots=0)
+    volume, _, fitted, plain = sunlit_cloud_bakes(context, probe_openness_knots=0)
     density = volume.to_dense().astype(np.float64)
     step = 1.6 * volume.voxel_size  # the default extinction (scattering 1.5 + absorption 0.1) per voxel
     openness = np.zeros_like(density)
