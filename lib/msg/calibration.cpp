@@ -233,7 +233,8 @@ struct KnotWeights {
 
     // The weights of a (non-empty) response r of a feature held at the MSG's voxels, as the
     // trilinear lookup at each probe reads it when the voxels are multiplied by r: each corner's
-    // hats, weighted by the corner's share of the lookup (trilinear weight x the voxel's luminance).
+    // hats, weighted by the corner's share of the lookup (trilinear weight x the voxel's luminance;
+    // the raw grid's: the correction in space, applied after, varies little across a voxel).
     // feature(ijk) is the feature at voxel ijk; a probe whose corners are all 0 reads it trilinear.
     template <typename Feature>
     static KnotWeights interpolated(const DensityResponse& r, const std::vector<Vec3>& positions, const MsgGrid& grid,
