@@ -814,7 +814,6 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
     }
     if (contrast.empty()) grid.meanDensity = nullptr;  // none fitted (off, or the probes saw one contrast)
     {
-        KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
         struct Factor {
             DensityResponse& response;
             KnotWeights hats;
@@ -825,13 +824,6 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             factors.push_back({openness, KnotWeights::interpolated(openness, probes.positions, grid, [&](const openvdb::Coord& c) {
                                    return openField.sample(c.x(), c.y(), c.z());
                                })});
-        // Probe p's product of the factors but factor `skip` (none: factors.size()).
-        const auto factorsBut = [&](size_t skip, size_t p) {
-            float f = 1;
-            for (size_t i = 0; i < factors.size(); ++i)
-                if (i != skip) f *= factors[i].hats.factor(factors[i].response, p);
-            return f;
-        };
         // Each round: the kernel sums of the lookup (luminance) under the factors of the round
         // before, then every factor refitted against that one prediction.
         KernelLattice scalar(lo, hi, radius, twoSigma2, 1, kMaxLatticeNodes);
@@ -843,15 +835,19 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         }
         std::vector<Rgb> rest(n);
         std::vector<std::vector<float>> value(factors.size(), std::vector<float>(n));  // each factor at each probe
-        const auto valuesBut = [&](size_t skip, size_t p) {  // the product of all but factor `skip`
+        const auto evaluate = [&] {
+            for (size_t i = 0; i < factors.size(); ++i)
+                for (size_t p = 0; p < n; ++p) value[i][p] = factors[i].hats.factor(factors[i].response, p);
+        };
+        // Probe p's product of the factors but factor `skip` (none: factors.size()).
+        const auto valuesBut = [&](size_t skip, size_t p) {
             float f = 1;
             for (size_t i = 0; i < factors.size(); ++i)
                 if (i != skip) f *= value[i][p];
             return f;
         };
         for (int round = 0; round < (factors.empty() ? 0 : kFactorRounds); ++round) {
-            for (size_t i = 0; i < factors.size(); ++i)
-                for (size_t p = 0; p < n; ++p) value[i][p] = factors[i].hats.factor(factors[i].response, p);
+            evaluate();
             double sumLookup = 0;
             for (size_t p = 0; p < n; ++p) sumLookup += lookup[p] = graph[p].luminance() * valuesBut(factors.size(), p);
             const double global = sumLookup > 0 ? sumPhi / sumLookup : 1, prior = settings.priorProbes * sumLookup / double(n);
@@ -868,7 +864,9 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
         if (factors.empty()) {
             for (size_t p = 0; p < n; ++p) graphSums[p] = sums.graph(p, response);
         } else {
-            for (size_t p = 0; p < n; ++p) graph[p] = graph[p] * factorsBut(factors.size(), p);
+            evaluate();
+            for (size_t p = 0; p < n; ++p) graph[p] = graph[p] * valuesBut(factors.size(), p);
+            KernelLattice lattice(lo, hi, radius, twoSigma2, 3, kMaxLatticeNodes);
             gatherSums(context, lattice, probes.positions, [&](size_t q) { return graph[q]; },
                        [&](size_t p, const Rgb& sum) { graphSums[p] = sum; });
         }
