@@ -460,6 +460,28 @@ LG_API lg_status lg_msg_quality(const lg_msg* msg, const char* figure, double* v
  * with NULL arrays to learn count, then with arrays of count floats each.
  * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL msg or count). Since 0.2. */
 LG_API lg_status lg_msg_density_response(const lg_msg* msg, size_t* count, float* log_density, float* factor);
+/* The bake's path-traced probes, kept when the msg parameter keep_probes is "on" (for analysing
+ * the estimate against them: bench/trade/probe_bins.py), one field at a time, `components`
+ * floats per probe, probe after probe:
+ *  "position"          3: world position;
+ *  "fluence"           3: multiply scattered fluence, the mean of the probe's two walks (RGB);
+ *  "fluence_variance"  3: the variance of that mean, from the two walks' difference;
+ *  "direct"            3: singly scattered (direct) fluence;
+ *  "openness"          1: mean transmittance to the outside over 26 directions through the MSG
+ *                         voxels' mean density (what the openness response is a function of);
+ * and with an anisotropic phase (L = the lights whose low orders the MSG holds apart):
+ *  "flux"              3: net flux F of the multiply scattered light (luminance, world axes);
+ *  "low_fluence"       L: each light's light scattered at most twice (luminance fluence);
+ *  "low_flux"          3L: its net flux;
+ *  "lookup_flux"       3: the MSG's flux ratio F/φ of the higher orders at the probe (trilinear);
+ *  "lookup_low_share"  L, "lookup_low_flux" 3L: the MSG's low-order shares and flux ratios there.
+ * Call with NULL `out` to learn count and components, then with out of count x components
+ * floats and the same count and components.
+ * @return LG_OK; LG_ERROR_INVALID_ARGUMENT (NULL, unknown field, sizes that differ);
+ *   LG_ERROR_NOT_FOUND (no probes kept: keep_probes off, an MSG read from a file, a bake without
+ *   calibration or skipped; a directional field of an isotropic bake). Since 0.5. */
+LG_API lg_status lg_msg_probes(const lg_msg* msg, const char* field, size_t* count, size_t* components,
+                               float* out);
 /* Sum over the vertices of iteration `iteration` of the light they received and of the light
  * after diffusion (equal up to rounding: diffusion conserves energy). Baked MSGs only. */
 LG_API lg_status lg_msg_vertex_energy(const lg_msg* msg, size_t iteration, double received[3],

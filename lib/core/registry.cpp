@@ -201,6 +201,10 @@ std::vector<ParamSpec> buildRegistry() {
                  "medium's open faces and rises in its closed depths at scales the correction's kernel "
                  "cannot follow; 0 fits none. Isotropic phases only (under an anisotropic one it is not "
                  "fitted: docs/multiple-scattering.md)."),
+        stringParam("msg", "keep_probes", "off",
+                    "on: the MSG keeps the bake's probes as traced (positions, fluence, flux, openness, and "
+                    "the directional grids there) for lg_msg_probes, to analyse the estimate against them "
+                    "(bench/trade/probe_bins.py); off: they are freed after the bake. No effect on the MSG."),
         floatParam("msg", "probe_step", 2.0, 0.05, 1e4, false,
                    "Step, in density voxels, of the probes' free flights and shadow rays."),
         stringParam("msg", "phase_similarity", "off",

@@ -40,6 +40,10 @@ CalibrationSettings CalibrationSettings::fromParams(const ParamReader& p, bool e
     s.densityKnots = int(p.getInt("probe_density_knots"));
     s.contrastKnots = int(p.getInt("probe_contrast_knots"));
     s.opennessKnots = int(p.getInt("probe_openness_knots"));
+    const std::string keep = p.getString("keep_probes");
+    if (keep != "on" && keep != "off")
+        fail(Status::InvalidArgument, "parameter 'keep_probes' is '" + keep + "': use 'on' or 'off'");
+    s.keepProbes = keep == "on";
     s.cutoff = float(p.getFloat("cutoff"));
     s.seed = uint32_t(p.getInt("seed"));
     return s;
@@ -811,6 +815,19 @@ CalibrationReport calibrateMsg(const Context& context, const Scene& lights, cons
             opennessAt[p] = openField.sample(x.x, x.y, x.z);
         }
         openness = initialResponse(opennessAt, opennessKnots);
+    }
+    if (settings.keepProbes) {
+        context.checkMemory(ProbeSet::bytes(n, raw.lights), "keeping the bake's " + std::to_string(n) + " probes (keep_probes)");
+        auto record = std::make_shared<ProbeRecord>();
+        record->probes = raw;
+        if (!grid.meanDensity) attachMeanDensity(context, lights, grid);  // dropped below unless contrast needs it
+        const Lattice<float> field = openField.size() ? openField : opennessOfGrid(context, lights, grid);
+        record->openness.resize(n);
+        for (size_t p = 0; p < n; ++p) {
+            const Vec3 x = raw.positions[p] / h;
+            record->openness[p] = field.sample(x.x, x.y, x.z);
+        }
+        report.record = std::move(record);
     }
     if (contrast.empty()) grid.meanDensity = nullptr;  // none fitted (off, or the probes saw one contrast)
     {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/context.h"
@@ -82,6 +83,7 @@ struct CalibrationSettings {
     int densityKnots = 8;      // knots of the fitted DensityResponse (0: none)
     int contrastKnots = 8;     // knots of the fitted contrast response (CalibrationReport::contrast; 0: none)
     int opennessKnots = 8;     // knots of the openness response baked into the grid (calibrateMsg; 0: none), isotropic phases only
+    bool keepProbes = false;   // the report keeps the probes as traced (ProbeRecord) for analysis
     bool visibleWeighting = true;  // probes in proportion to density x transmittance to outside
     int maxBounces = 10000;    // walks stop here (roulette ends them long before in practice)
     float cutoff = 0.005f;     // shadow rays: Russian roulette below this transmittance
@@ -108,6 +110,11 @@ struct CalibrationSettings {
 // resolution.
 double correctionKernelRadius(const Volume& volume, double probes, double kernelProbes);
 
+// The probes of a bake as traced, kept for analysis (CalibrationSettings::keepProbes,
+// lg_msg_probes), with each probe's openness to the outside (opennessToOutside of the MSG's mean
+// density, trilinear at the probe), the feature the grid's openness response is fitted in.
+struct ProbeRecord;
+
 // What the probes measured. Energies are over the probes, i.e. weighted by the medium's mass.
 struct CalibrationReport {
     int probes = 0;             // 0: not calibrated
@@ -125,6 +132,7 @@ struct CalibrationReport {
     // up into a filament denser than its surroundings or down into a gap, as the density mask and
     // response (functions of ρ alone) make the lookup do. Empty: 1.
     DensityResponse contrast;
+    std::shared_ptr<const ProbeRecord> record;  // with CalibrationSettings::keepProbes, else null
 };
 
 // Sets grid.meanDensity: at each active voxel of the MSG, the mean primary density of `scene`
@@ -156,6 +164,11 @@ struct ProbeSet {
     static double bytes(size_t count, size_t lights) {
         return double(count) * (2 * sizeof(Vec3) + 3 * sizeof(Rgb) + lights * (sizeof(Vec3) + sizeof(float)));
     }
+};
+
+struct ProbeRecord {
+    ProbeSet probes;
+    std::vector<float> openness;
 };
 
 // Traces the probes through `lights` (the scene the MSG is baked for). Deterministic: each

@@ -618,6 +618,114 @@ static void probes_report_the_bake_quality(void** state) {
     LG_EXPECT_ERROR(lg_msg_quality(NULL, "probes", &value[0]), LG_ERROR_INVALID_ARGUMENT, "msg");
 }
 
+/* Fetches one probe field into a new array (freed by the caller): count probes x components. */
+static float* probe_field(const lg_msg* m, const char* field, size_t* count, size_t* components) {
+    float* out;
+    LG_CHECK(lg_msg_probes(m, field, count, components, NULL));
+    out = (float*)calloc(*count * *components + 1, sizeof(float));
+    LG_CHECK(lg_msg_probes(m, field, count, components, out));
+    return out;
+}
+
+/* keep_probes "on" keeps the bake's probes as traced, and changes nothing of the MSG: their
+ * fluence and direct light give the ms_to_single the bake reported, they lie in the volume's
+ * box, their openness is a transmittance; with a forward phase their flux, and the MSG's flux
+ * grid at them, point along the sun's light. Without them, or for a field that is not there,
+ * lg_msg_probes says so. */
+static void kept_probes_are_the_bakes_own(void** state) {
+    lg_params* p = test_params();
+    lg_msg *kept = NULL, *plain = NULL;
+    lg_scene* forward = scene_with(cloud, sun, "anisotropy", 0.85);
+    lg_graph* g = graph_of(ctx, forward, 2, 0);
+    float points[GRID_N * GRID_N * GRID_N * 3], a[GRID_N * GRID_N * GRID_N * 3], b[GRID_N * GRID_N * GRID_N * 3];
+    const double sun_direction[3] = {0.5, -1, -0.3};
+    double lo[3], hi[3], voxel = 0, ms_to_single, fluence = 0, direct = 0, measured_along = 0, lookup_along = 0;
+    size_t count = 0, components = 0, n, i, c, lights;
+    float *position, *phi, *single, *openness, *flux, *lookup_flux, *share;
+    (void)state;
+    LG_CHECK(lg_params_set_int(p, "probes", 2048));
+    LG_CHECK(lg_params_set_string(p, "keep_probes", "on"));
+    LG_CHECK(lg_msg_bake(ctx, graph, NULL, p, &kept));
+    LG_CHECK(lg_params_set_string(p, "keep_probes", "off"));
+    LG_CHECK(lg_msg_bake(ctx, graph, NULL, p, &plain));
+    probe_points(points);
+    LG_CHECK(lg_msg_sample_batch(kept, LG_MSG_RADIANCE, GRID_N * GRID_N * GRID_N, points, 3, a, 3));
+    LG_CHECK(lg_msg_sample_batch(plain, LG_MSG_RADIANCE, GRID_N * GRID_N * GRID_N, points, 3, b, 3));
+    assert_memory_equal(a, b, sizeof a);
+
+    position = probe_field(kept, "position", &n, &components);
+    assert_true(n == 2048 && components == 3);
+    phi = probe_field(kept, "fluence", &count, &components);
+    single = probe_field(kept, "direct", &count, &components);
+    openness = probe_field(kept, "openness", &count, &components);
+    assert_true(count == n && components == 1);
+    LG_CHECK(lg_volume_bounds(cloud, lo, hi));
+    LG_CHECK(lg_volume_voxel_size(cloud, &voxel));
+    for (i = 0; i < n; ++i) {
+        for (c = 0; c < 3; ++c) {
+            /* within the trilinear density's support: a voxel beyond the active centres */
+            assert_true(position[i * 3 + c] >= lo[c] - voxel && position[i * 3 + c] <= hi[c] + voxel);
+            assert_true(isfinite(phi[i * 3 + c]) && phi[i * 3 + c] >= 0);
+        }
+        fluence += 0.2126 * phi[i * 3] + 0.7152 * phi[i * 3 + 1] + 0.0722 * phi[i * 3 + 2];
+        direct += 0.2126 * single[i * 3] + 0.7152 * single[i * 3 + 1] + 0.0722 * single[i * 3 + 2];
+        assert_true(openness[i] >= 0 && openness[i] <= 1);
+    }
+    LG_CHECK(lg_msg_quality(kept, "ms_to_single", &ms_to_single));
+    assert_true(fabs(fluence / direct / ms_to_single - 1) < 1e-4);
+    LG_EXPECT_ERROR(lg_msg_probes(kept, "flux", &count, &components, NULL), LG_ERROR_NOT_FOUND, "anisotropic");
+    LG_EXPECT_ERROR(lg_msg_probes(kept, "radiance", &count, &components, NULL), LG_ERROR_INVALID_ARGUMENT,
+                    "'radiance'");
+    count = n + 1;
+    components = 3;
+    LG_EXPECT_ERROR(lg_msg_probes(kept, "position", &count, &components, position), LG_ERROR_INVALID_ARGUMENT,
+                    "2048 x 3");
+    LG_EXPECT_ERROR(lg_msg_probes(kept, NULL, &count, &components, NULL), LG_ERROR_INVALID_ARGUMENT, "field");
+    LG_EXPECT_ERROR(lg_msg_probes(plain, "position", &count, &components, NULL), LG_ERROR_NOT_FOUND,
+                    "keep_probes");
+    free(position);
+    free(phi);
+    free(single);
+    free(openness);
+    lg_msg_release(kept);
+    lg_msg_release(plain);
+    kept = NULL;
+
+    /* A forward phase: the directional fields, one light's low orders. */
+    LG_CHECK(lg_params_set_int(p, "probes", 512));
+    LG_CHECK(lg_params_set_string(p, "keep_probes", "on"));
+    LG_CHECK(lg_msg_bake(ctx, g, NULL, p, &kept));
+    flux = probe_field(kept, "flux", &n, &components);
+    assert_true(n == 4 * 512 && components == 3);
+    lookup_flux = probe_field(kept, "lookup_flux", &count, &components);
+    share = probe_field(kept, "lookup_low_share", &count, &lights);
+    assert_true(lights == 1);
+    free(probe_field(kept, "low_flux", &count, &components));
+    assert_true(components == 3 * lights);
+    for (i = 0; i < n; ++i) {
+        double ratio = 0;
+        for (c = 0; c < 3; ++c) {
+            measured_along += flux[i * 3 + c] * sun_direction[c];
+            lookup_along += lookup_flux[i * 3 + c] * sun_direction[c];
+            ratio += lookup_flux[i * 3 + c] * lookup_flux[i * 3 + c];
+        }
+        assert_true(ratio <= 1 + 1e-5);
+        assert_true(share[i] >= 0 && share[i] <= 1);
+    }
+    print_message("probes' flux along the sun %.4f, the MSG's flux ratio along it %.4f (sums)\n", measured_along,
+                  lookup_along);
+    assert_true(measured_along > 0 && lookup_along > 0);
+    free(flux);
+    free(lookup_flux);
+    free(share);
+    LG_CHECK(lg_params_set_string(p, "keep_probes", "yes"));
+    LG_EXPECT_ERROR(lg_msg_bake(ctx, g, NULL, p, &plain), LG_ERROR_INVALID_ARGUMENT, "'keep_probes'");
+    lg_params_destroy(p);
+    lg_msg_release(kept);
+    lg_graph_release(g);
+    lg_scene_release(forward);
+}
+
 /* Mean red multiple scattering of `s` with `m` seen from `distance` along unit `from` (towards the origin). */
 static double mean_multiple(const lg_scene* s, const lg_msg* m, const double from[3], double distance, float* out) {
     const int W = 24, H = 18;
@@ -895,6 +1003,7 @@ int main(void) {
         cmocka_unit_test(rendering_adds_multiple_scattering),
         cmocka_unit_test(graph_and_bake_can_be_cancelled),
         cmocka_unit_test(probes_report_the_bake_quality),
+        cmocka_unit_test(kept_probes_are_the_bakes_own),
         cmocka_unit_test(anisotropic_multiple_scattering_follows_the_view),
         cmocka_unit_test(calibration_corrects_the_graph_estimate),
         cmocka_unit_test(the_grid_follows_the_probes_kernel),

@@ -193,6 +193,23 @@ def test_graph_statistics_and_rebake_with_new_lights(context, reference_scene, t
     assert lg.Msg.read(scene, tmp / "ms.vdb", context=context).density_response == knots
 
 
+def test_kept_probes_come_as_arrays(context, reference_scene):
+    """keep_probes="on": the probes as arrays, one row each, whose fluence and direct light give the
+    bake's ms_to_single; an MSG baked without them raises NotFoundError."""
+    scene, _, _ = reference_scene
+    graph = lg.Graph(scene, iterations=2, points=200, context=context)
+    msg = lg.Msg.bake(graph, probes=1024, keep_probes="on", context=context)
+    probes = msg.probes()
+    assert set(probes) == set(lg.Msg.PROBE_FIELDS)  # isotropic: no flux fields
+    assert probes["position"].shape == (1024, 3) and probes["openness"].shape == (1024, 1)
+    luminance = np.array([0.2126, 0.7152, 0.0722])
+    ratio = (probes["fluence"] @ luminance).sum() / (probes["direct"] @ luminance).sum()
+    assert ratio == pytest.approx(msg.quality("ms_to_single"), rel=1e-4)
+    assert ((probes["openness"] >= 0) & (probes["openness"] <= 1)).all()
+    with pytest.raises(lg.NotFoundError, match="keep_probes"):
+        lg.Msg.bake(graph, probes=256, context=context).probes()
+
+
 def test_progress_reports_and_cancellation_leave_objects_valid(reference_scene):
     scene, _, _ = reference_scene
     reports = []

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import Any, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -220,6 +220,32 @@ class Msg(Handle):
         xs, fs = ffi.new("float[]", max(count[0], 1)), ffi.new("float[]", max(count[0], 1))
         check(lib.lg_msg_density_response(self.cdata, count, xs, fs))
         return [(float(xs[i]), float(fs[i])) for i in range(count[0])]
+
+    PROBE_FIELDS = ("position", "fluence", "fluence_variance", "direct", "openness")
+    DIRECTIONAL_PROBE_FIELDS = ("flux", "low_fluence", "low_flux", "lookup_flux", "lookup_low_share",
+                                "lookup_low_flux")
+
+    def probes(self) -> Dict[str, np.ndarray]:
+        """The bake's probes, kept when it was baked with keep_probes="on": a dict of float32
+        arrays of one row per probe ("position", "fluence", ... as lg_msg_probes names them; with
+        an anisotropic phase also the flux fields, "low_*" of shape (N, lights) or (N, lights, 3)).
+        Raises NotFoundError when the MSG kept none."""
+        out: Dict[str, np.ndarray] = {}
+        for field in self.PROBE_FIELDS + self.DIRECTIONAL_PROBE_FIELDS:
+            count, components = ffi.new("size_t*"), ffi.new("size_t*")
+            status = lib.lg_msg_probes(self.cdata, field.encode(), count, components, ffi.NULL)
+            if status == lib.LG_ERROR_NOT_FOUND and field in self.DIRECTIONAL_PROBE_FIELDS:
+                break  # an isotropic bake: no directional fields
+            check(status)
+            values = np.empty(count[0] * components[0], dtype=np.float32)
+            if values.size:
+                check(lib.lg_msg_probes(self.cdata, field.encode(), count, components,
+                                        float_pointer(values)))
+            rows = values.reshape(count[0], components[0])
+            if field == "low_flux" or field == "lookup_low_flux":
+                rows = rows.reshape(count[0], components[0] // 3, 3)
+            out[field] = rows
+        return out
 
     def vertex_energy(self, iteration: int) -> Tuple[Tuple[float, float, float], Tuple[float, float, float]]:
         """(received, diffused) light summed over the vertices of one iteration."""
