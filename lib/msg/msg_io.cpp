@@ -16,8 +16,9 @@ namespace lg {
 
 namespace {
 
-// Reads "log_density:factor ..." with increasing knots and finite, non-negative factors.
-DensityResponse parseResponse(const std::string& text, const std::string& path) {
+// Reads "log_feature:factor ..." with increasing knots and finite, non-negative factors; `what`
+// names the response in errors ("density response", "contrast response").
+DensityResponse parseResponse(const std::string& text, const std::string& path, const std::string& what) {
     DensityResponse r;
     std::istringstream in(text);
     std::string item;
@@ -28,11 +29,11 @@ DensityResponse parseResponse(const std::string& text, const std::string& path) 
         const float f = colon == std::string::npos ? NAN : std::strtof(item.c_str() + colon + 1, &end);
         if (!std::isfinite(x) || !std::isfinite(f) || f < 0 || (!r.logDensity.empty() && !(x > r.logDensity.back())) ||
             r.factor.size() >= 1024)
-            fail(Status::Format, "grid 'ms' in '" + path + "' has a malformed density response ('" + item + "')");
+            fail(Status::Format, "grid 'ms' in '" + path + "' has a malformed " + what + " ('" + item + "')");
         r.logDensity.push_back(x);
         r.factor.push_back(f);
     }
-    if (r.factor.size() == 1) fail(Status::Format, "grid 'ms' in '" + path + "' has a density response of one knot");
+    if (r.factor.size() == 1) fail(Status::Format, "grid 'ms' in '" + path + "' has a " + what + " of one knot");
     return r;
 }
 
@@ -270,7 +271,7 @@ std::shared_ptr<const Msg> readMsg(const Context& context, std::shared_ptr<const
              directionalGrid<openvdb::Vec3SGrid>(lowBases[l].second, lowFluxGridName(l), path, *grid, isRatio, notRatio)});
     DensityResponse contrast;
     if (const auto m = grid->getMetadata<openvdb::StringMetadata>("lightgraph_contrast_response"))
-        contrast = parseResponse(m->value(), path);
+        contrast = parseResponse(m->value(), path, "contrast response");
     if (!contrast.empty()) attachMeanDensity(context, *scene, *msgGrid);
     auto msg = std::make_shared<Msg>(std::move(scene), std::move(msgGrid));
     if (const auto p = grid->getMetadata<openvdb::StringMetadata>("lightgraph_parameters")) msg->parameters = p->value();
@@ -289,7 +290,7 @@ std::shared_ptr<const Msg> readMsg(const Context& context, std::shared_ptr<const
     number("lightgraph_ms_to_single", q.msToSingle);
     number("lightgraph_probe_seconds", q.seconds);
     if (const auto m = grid->getMetadata<openvdb::StringMetadata>("lightgraph_density_response"))
-        q.response = parseResponse(m->value(), path);
+        q.response = parseResponse(m->value(), path, "density response");
     q.contrast = std::move(contrast);
     return msg;
 }

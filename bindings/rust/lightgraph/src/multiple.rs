@@ -206,6 +206,20 @@ impl Msg {
         Ok(xs.into_iter().zip(fs).take(count).collect())
     }
 
+    /// One field of the bake's probes (baked with `keep_probes` "on"; `lg_msg_probes` names the
+    /// fields): `count` rows of `components` floats, row after row, as (values, components).
+    /// Status::NotFound when the MSG kept none, or for a flux field of an isotropic bake.
+    pub fn probes(&self, field: &str) -> Result<(Vec<f32>, usize)> {
+        let name = c_string(field, "field")?;
+        let (mut count, mut components) = (0usize, 0usize);
+        check(unsafe { sys::lg_msg_probes(self.raw(), name.as_ptr(), &mut count, &mut components, ptr::null_mut()) })?;
+        let mut values = vec![0.0f32; count * components];
+        if !values.is_empty() {
+            check(unsafe { sys::lg_msg_probes(self.raw(), name.as_ptr(), &mut count, &mut components, values.as_mut_ptr()) })?;
+        }
+        Ok((values, components))
+    }
+
     /// (received, diffused) light summed over one iteration's vertices.
     pub fn vertex_energy(&self, iteration: usize) -> Result<([f64; 3], [f64; 3])> {
         let (mut received, mut diffused) = ([0.0; 3], [0.0; 3]);

@@ -145,6 +145,20 @@ fn msg_cache_round_trip_and_rebake_with_new_lights() {
     let knots = base.density_response().unwrap();
     assert_eq!(knots.len(), 8);
     assert!(knots.windows(2).all(|w| w[1].0 > w[0].0));
+    // The probes, kept on request: their fluence and direct light give the reported ms_to_single.
+    assert_eq!(base.probes("position").unwrap_err().status(), Status::NotFound);
+    let keep = Params::new().unwrap().set("keep_probes", "on").unwrap().set("probes", 1024).unwrap();
+    let kept = Msg::bake(&ctx, &graph, None, Some(&keep)).unwrap();
+    let (positions, components) = kept.probes("position").unwrap();
+    assert_eq!((positions.len(), components), (3 * 1024, 3));
+    let luminance = |v: &[f32]| -> f64 {
+        v.chunks(3).map(|c| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64).sum()
+    };
+    let ratio = luminance(&kept.probes("fluence").unwrap().0) / luminance(&kept.probes("direct").unwrap().0);
+    let reported = kept.quality("ms_to_single").unwrap();
+    assert!((ratio / reported - 1.0).abs() < 1e-4, "{ratio} {reported}");
+    assert_eq!(kept.probes("flux").unwrap_err().status(), Status::NotFound);
+    assert_eq!(kept.probes("radiance").unwrap_err().status(), Status::InvalidArgument);
 }
 
 #[test]
