@@ -34,68 +34,78 @@ void checkFinite(const double* p, const char* what) {
         if (!std::isfinite(p[i])) lg::fail(Status::InvalidArgument, std::string(what) + " is not finite");
 }
 
-// One field of the probes an MSG kept (lg_msg_probes): `components` floats per probe.
-std::vector<float> probeField(const lg::Msg& msg, const std::string& field, size_t& components) {
+// The probes an MSG kept (lg_msg_probes); NOT_FOUND without them.
+const lg::ProbeRecord& keptProbes(const lg::Msg& msg) {
     const lg::ProbeRecord* record = msg.calibration.record.get();
     if (!record)
         lg::fail(Status::NotFound, "the MSG kept no probes: bake it with the msg parameter keep_probes 'on' "
                                    "(and calibration on; a skipped bake keeps none)");
-    const lg::ProbeSet& probes = record->probes;
+    return *record;
+}
+
+// One field of the probes an MSG kept (lg_msg_probes): returns its floats per probe and, when
+// `out` is not null, writes them there, probe after probe (a size query computes nothing else).
+size_t probeField(const lg::Msg& msg, const std::string& field, float* out) {
+    const lg::ProbeRecord& record = keptProbes(msg);
+    const lg::ProbeSet& probes = record.probes;
     const lg::MsgGrid& grid = msg.grid();
     const size_t n = probes.positions.size(), lights = grid.low.size();
-    const bool directional = bool(grid.flux);
-    std::vector<float> out;
     const auto put = [&](const auto& x) {
-        for (int c = 0; c < 3; ++c) out.push_back(float(x[c]));
+        for (int c = 0; c < 3; ++c) *out++ = float(x[c]);
     };
     // The directional grids, trilinear at each probe.
     const double inverseVoxel = 1.0 / grid.grid->voxelSize().x();
-    const auto at = [&](size_t p) { return lg::toVdb(probes.positions[p]) * inverseVoxel; };
-    const auto sample = [&](const auto& g, size_t p) { return openvdb::tools::BoxSampler::sample(g->tree(), at(p)); };
+    const auto sample = [&](const auto& g, size_t p) {
+        return openvdb::tools::BoxSampler::sample(g->tree(), lg::toVdb(probes.positions[p]) * inverseVoxel);
+    };
     const auto needDirectional = [&] {
-        if (!directional)
-            lg::fail(Status::NotFound, "probe field '" + field + "' exists only with an anisotropic phase");
+        if (!grid.flux) lg::fail(Status::NotFound, "probe field '" + field + "' exists only with an anisotropic phase");
     };
     if (field == "position") {
-        components = 3;
-        for (const lg::Vec3& x : probes.positions) put(x);
-    } else if (field == "fluence") {
-        components = 3;
-        for (size_t p = 0; p < n; ++p) put((probes.first[p] + probes.second[p]) * 0.5f);
-    } else if (field == "fluence_variance") {
-        components = 3;
-        for (size_t p = 0; p < n; ++p) {
+        if (out) for (const lg::Vec3& x : probes.positions) put(x);
+        return 3;
+    }
+    if (field == "fluence") {
+        if (out) for (size_t p = 0; p < n; ++p) put((probes.first[p] + probes.second[p]) * 0.5f);
+        return 3;
+    }
+    if (field == "fluence_variance") {
+        for (size_t p = 0; out && p < n; ++p) {
             const lg::Rgb d = probes.first[p] - probes.second[p];
             put(d * d * 0.25f);
         }
-    } else if (field == "direct") {
-        components = 3;
-        for (const lg::Rgb& x : probes.direct) put(x);
-    } else if (field == "openness") {
-        components = 1;
-        out = record->openness;
-    } else if (field == "flux" || field == "lookup_flux") {
+        return 3;
+    }
+    if (field == "direct") {
+        if (out) for (const lg::Rgb& x : probes.direct) put(x);
+        return 3;
+    }
+    if (field == "openness") {
+        if (out) std::copy(record.openness.begin(), record.openness.end(), out);
+        return 1;
+    }
+    if (field == "flux" || field == "lookup_flux") {
         needDirectional();
-        components = 3;
-        for (size_t p = 0; p < n; ++p) field == "flux" ? put(probes.flux[p]) : put(sample(grid.flux, p));
-    } else if (field == "low_fluence" || field == "lookup_low_share") {
+        for (size_t p = 0; out && p < n; ++p) field == "flux" ? put(probes.flux[p]) : put(sample(grid.flux, p));
+        return 3;
+    }
+    if (field == "low_fluence" || field == "lookup_low_share") {
         needDirectional();
-        components = lights;
-        for (size_t p = 0; p < n; ++p)
+        for (size_t p = 0; out && p < n; ++p)
             for (size_t l = 0; l < lights; ++l)
-                out.push_back(field == "low_fluence" ? probes.lowFluence[p * lights + l] : sample(grid.low[l].share, p));
-    } else if (field == "low_flux" || field == "lookup_low_flux") {
+                *out++ = field == "low_fluence" ? probes.lowFluence[p * lights + l] : sample(grid.low[l].share, p);
+        return lights;
+    }
+    if (field == "low_flux" || field == "lookup_low_flux") {
         needDirectional();
-        components = 3 * lights;
-        for (size_t p = 0; p < n; ++p)
+        for (size_t p = 0; out && p < n; ++p)
             for (size_t l = 0; l < lights; ++l)
                 field == "low_flux" ? put(probes.lowFlux[p * lights + l]) : put(sample(grid.low[l].flux, p));
-    } else {
-        lg::fail(Status::InvalidArgument, "unknown probe field '" + field +
-                                              "' (position, fluence, fluence_variance, direct, openness, flux, "
-                                              "low_fluence, low_flux, lookup_flux, lookup_low_share, lookup_low_flux)");
+        return 3 * lights;
     }
-    return out;
+    lg::fail(Status::InvalidArgument, "unknown probe field '" + field +
+                                          "' (position, fluence, fluence_variance, direct, openness, flux, "
+                                          "low_fluence, low_flux, lookup_flux, lookup_low_share, lookup_low_flux)");
 }
 
 }  // namespace
@@ -318,15 +328,14 @@ lg_status lg_msg_probes(const lg_msg* msg, const char* field, size_t* count, siz
         require(field, "field");
         require(count, "count");
         require(components, "components");
-        size_t perProbe = 0;
-        const std::vector<float> values = probeField(*msg->msg, field, perProbe);
-        const size_t n = msg->msg->calibration.record->probes.positions.size();
+        const size_t n = keptProbes(*msg->msg).probes.positions.size();
+        const size_t perProbe = probeField(*msg->msg, field, nullptr);  // validates the field
         if (out) {
             if (*count != n || *components != perProbe)
                 lg::fail(Status::InvalidArgument, "probe field '" + std::string(field) + "' holds " + std::to_string(n) +
                                                       " x " + std::to_string(perProbe) + " floats; the call passed " +
                                                       std::to_string(*count) + " x " + std::to_string(*components));
-            std::copy(values.begin(), values.end(), out);
+            probeField(*msg->msg, field, out);
         }
         *count = n;
         *components = perProbe;

@@ -110,10 +110,7 @@ struct CalibrationSettings {
 // resolution.
 double correctionKernelRadius(const Volume& volume, double probes, double kernelProbes);
 
-// The probes of a bake as traced, kept for analysis (CalibrationSettings::keepProbes,
-// lg_msg_probes), with each probe's openness to the outside (opennessToOutside of the MSG's mean
-// density, trilinear at the probe), the feature the grid's openness response is fitted in.
-struct ProbeRecord;
+struct ProbeRecord;  // below
 
 // What the probes measured. Energies are over the probes, i.e. weighted by the medium's mass.
 struct CalibrationReport {
@@ -166,6 +163,9 @@ struct ProbeSet {
     }
 };
 
+// The probes of a bake as traced, kept for analysis (CalibrationSettings::keepProbes,
+// lg_msg_probes), with each probe's openness to the outside (opennessToOutside of the MSG's mean
+// density, trilinear at the probe), the feature the grid's openness response is fitted in.
 struct ProbeRecord {
     ProbeSet probes;
     std::vector<float> openness;
